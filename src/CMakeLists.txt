@@ -1,0 +1,31 @@
+# The library holds all rendering code; the CLI is a thin client of it.
+add_library(zeta_lib
+  core/convention.h
+  core/error.h
+  vdb/density_volume.cpp
+  vdb/grid_catalog.cpp
+  vdb/voxel_validation.cpp
+  vdb/span_topology.cpp
+  vdb/dense_grid.cpp
+  integrate/optical_table.cpp
+  render/camera.cpp
+  render/image_writers.cpp
+  render/atomic_file.cpp
+  render/renderer.cpp
+)
+target_include_directories(zeta_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(zeta_lib PRIVATE -Wall -Wextra)
+target_link_libraries(zeta_lib PUBLIC
+  OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR Imath::Imath PNG::PNG)
+set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta)
+
+add_executable(zeta
+  cli/main.cpp
+  cli/option_parsing.cpp
+  cli/render_command.cpp
+  cli/info_command.cpp
+  cli/progress_bar.cpp
+)
+target_compile_options(zeta PRIVATE -Wall -Wextra)
+target_link_libraries(zeta PRIVATE zeta_lib CLI11::CLI11)
+set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,49 @@
+/// @file main.cpp
+/// @brief The zeta command line: parse, run one subcommand, map errors to exit codes.
+///
+/// Exit codes: 0 success, 2 bad input (one line on stderr, nothing written),
+/// 1 anything unexpected (also one line).
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+#include <iostream>
+#include <new>
+
+int
+main(int argc, char** argv)
+{
+    CLI::App app{"zeta: a sparse-volume integrator for OpenVDB fog volumes", "zeta"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "zeta 0.1.0");
+    const auto render = zeta::cli::addRenderCommand(app);
+    const auto info = zeta::cli::addInfoCommand(app);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "zeta: error: " << e.what() << " (see zeta --help)\n";
+        return 2;
+    }
+
+    try {
+        if (app.got_subcommand("render")) render();
+        else if (app.got_subcommand("info")) info();
+        return 0;
+    } catch (const zeta::InputError& e) {
+        std::cerr << "zeta: error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "zeta: error: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "zeta: internal error: " << e.what() << "\n";
+        return 1;
+    }
+}

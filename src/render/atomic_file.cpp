@@ -1,0 +1,69 @@
+#include "render/atomic_file.h"
+
+#include "core/error.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+namespace zeta {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path
+folderOf(const std::string& path)
+{
+    const fs::path parent = fs::path(path).parent_path();
+    return parent.empty() ? fs::path(".") : parent;
+}
+
+/// Flush a written file's data to disk before it is renamed into place.
+void
+syncFile(const std::string& path)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0) throw InputError(path + ": cannot reopen to flush: " + std::strerror(errno));
+    const int rc = ::fsync(fd);
+    ::close(fd);
+    if (rc != 0) throw InputError(path + ": cannot flush to disk: " + std::strerror(errno));
+}
+
+} // namespace
+
+void
+checkWritable(const std::string& path)
+{
+    if (path.empty()) throw InputError("output path is empty");
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(path + ": is a folder, not an output file");
+    const fs::path folder = folderOf(path);
+    if (!fs::is_directory(folder, ec)) throw InputError(path + ": folder " + folder.string() + " does not exist");
+    if (::access(folder.c_str(), W_OK) != 0) throw InputError(path + ": folder " + folder.string() + " is not writable");
+    if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0) throw InputError(path + ": file is not writable");
+}
+
+void
+writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write)
+{
+    static std::atomic<unsigned> counter{0};
+    const fs::path target(path);
+    const fs::path tmp = folderOf(path) / ("." + target.filename().string() + ".zeta-tmp-" +
+                                           std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    try {
+        write(tmp.string());
+        syncFile(tmp.string());
+        fs::rename(tmp, target);
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+    }
+}
+
+} // namespace zeta

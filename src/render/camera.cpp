@@ -1,0 +1,101 @@
+#include "render/camera.h"
+
+#include "core/error.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace zeta {
+
+namespace {
+
+/// Directions closer to parallel than this (|sin| of the angle) cannot define an image plane.
+constexpr double kMinUpSine = 1e-9;
+
+/// Where the automatic camera looks from: the +z side, so it looks along -z.
+const openvdb::Vec3d kAutoViewAxis(0.0, 0.0, 1.0);
+
+std::string
+vec(const openvdb::Vec3d& v)
+{
+    std::ostringstream os;
+    os << "(" << v[0] << "," << v[1] << "," << v[2] << ")";
+    return os.str();
+}
+
+} // namespace
+
+Camera
+Camera::resolve(const CameraSettings& s, const openvdb::BBoxd& bounds, int width, int height)
+{
+    Camera c;
+    c.mWidth = width;
+    c.mHeight = height;
+    c.mFov = s.fovDegrees;
+    c.mUp = s.up;
+    const double aspect = double(width) / double(height);
+    const bool hasBounds = bounds.min()[0] <= bounds.max()[0];
+    const openvdb::Vec3d centre = hasBounds ? bounds.getCenter() : openvdb::Vec3d(0.0);
+    const double radius = hasBounds ? std::max(0.5 * (bounds.max() - bounds.min()).length(), 1e-6) : 1.0;
+
+    c.mLookat = s.lookat.value_or(centre);
+    const double halfV = std::tan(0.5 * s.fovDegrees * M_PI / 180.0);
+    if (s.orthoWidth) {
+        c.mOrthoWidth = *s.orthoWidth;
+        c.mHalfWidth = 0.5 * c.mOrthoWidth;
+        c.mHalfHeight = c.mHalfWidth / aspect;
+    } else {
+        c.mHalfHeight = halfV;
+        c.mHalfWidth = halfV * aspect;
+    }
+    if (s.eye) {
+        c.mEye = *s.eye;
+    } else if (s.orthoWidth) {
+        // Far enough back that the whole box is in front of the image plane.
+        c.mEye = c.mLookat + kAutoViewAxis * (2.0 * radius + (c.mLookat - centre).length());
+    } else {
+        // The bounding sphere fits the narrower of the two fields of view.
+        const double halfMin = std::atan(std::min(c.mHalfWidth, c.mHalfHeight));
+        c.mEye = c.mLookat + kAutoViewAxis * (radius / std::sin(halfMin));
+    }
+
+    const openvdb::Vec3d view = c.mLookat - c.mEye;
+    if (!(view.length() > 0.0)) throw InputError("camera: --eye and --lookat are the same point " + vec(c.mEye));
+    c.mForward = view.unitSafe();
+    const openvdb::Vec3d right = c.mForward.cross(s.up);
+    if (!(right.length() > kMinUpSine * s.up.length())) {
+        throw InputError("camera: --up " + vec(s.up) + " is parallel to the view direction " + vec(c.mForward));
+    }
+    c.mRight = right.unitSafe();
+    c.mUpOrtho = c.mRight.cross(c.mForward);
+    return c;
+}
+
+WorldRay
+Camera::ray(int i, int j) const
+{
+    // Screen coordinates in [-1, 1], +y up: row 0 is the top.
+    const double sx = 2.0 * (i + 0.5) / mWidth - 1.0;
+    const double sy = 1.0 - 2.0 * (j + 0.5) / mHeight;
+    if (orthographic()) {
+        return {mEye + mRight * (sx * mHalfWidth) + mUpOrtho * (sy * mHalfHeight), mForward};
+    }
+    const openvdb::Vec3d d = mForward + mRight * (sx * mHalfWidth) + mUpOrtho * (sy * mHalfHeight);
+    return {mEye, d.unitSafe()};
+}
+
+std::string
+Camera::describe() const
+{
+    std::ostringstream os;
+    if (orthographic()) {
+        os << "orthographic eye=" << vec(mEye) << " lookat=" << vec(mLookat) << " up=" << vec(mUp)
+           << " width=" << mOrthoWidth;
+    } else {
+        os << "perspective eye=" << vec(mEye) << " lookat=" << vec(mLookat) << " up=" << vec(mUp)
+           << " fov=" << mFov;
+    }
+    return os.str();
+}
+
+} // namespace zeta

@@ -1,0 +1,74 @@
+#include "render/image_writers.h"
+
+#include "core/error.h"
+#include "render/atomic_file.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace zeta {
+
+void
+writeExr(const Image& image, const std::string& path)
+{
+    writeAtomically(path, [&](const std::string& tmp) {
+        try {
+            Imf::Header header(image.width, image.height);
+            header.compression() = Imf::ZIP_COMPRESSION;
+            for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+            for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
+
+            Imf::FrameBuffer fb;
+            const std::size_t px = 4 * sizeof(float), row = px * image.width;
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data()));
+            const char* names[4] = {"R", "G", "B", "A"};
+            for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+
+            Imf::OutputFile file(tmp.c_str(), header);
+            file.setFrameBuffer(fb);
+            file.writePixels(image.height);
+        } catch (const std::exception& e) {
+            throw InputError(path + ": cannot write EXR (" + e.what() + ")");
+        }
+    });
+}
+
+double
+linearToSrgb(double v)
+{
+    v = std::clamp(std::isnan(v) ? 0.0 : v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+
+void
+writePng(const Image& image, const std::string& path)
+{
+    std::vector<unsigned char> rgb(std::size_t(image.width) * image.height * 3);
+    for (std::size_t p = 0; p < std::size_t(image.width) * image.height; ++p) {
+        for (int c = 0; c < 3; ++c) {
+            rgb[p * 3 + c] = static_cast<unsigned char>(std::lround(255.0 * linearToSrgb(image.rgba[p * 4 + c])));
+        }
+    }
+    writeAtomically(path, [&](const std::string& tmp) {
+        png_image png{};
+        png.version = PNG_IMAGE_VERSION;
+        png.width = png_uint_32(image.width);
+        png.height = png_uint_32(image.height);
+        png.format = PNG_FORMAT_RGB;
+        if (!png_image_write_to_file(&png, tmp.c_str(), 0, rgb.data(), 0, nullptr)) {
+            const std::string why = png.message;
+            png_image_free(&png);
+            throw InputError(path + ": cannot write PNG (" + why + ")");
+        }
+    });
+}
+
+} // namespace zeta

@@ -1,0 +1,32 @@
+#pragma once
+/// @file render_settings.h
+/// @brief Every option of a render, with the CLI's defaults.
+
+#include "core/convention.h"
+#include "integrate/quadrature.h"
+#include "render/camera.h"
+
+#include <openvdb/openvdb.h>
+
+namespace zeta {
+
+struct RenderSettings {
+    int width = 640, height = 480;
+    CameraSettings camera;
+    SamplerKind sampler = SamplerKind::Trilinear;
+    Quadrature quadrature = Quadrature::Riemann;
+    ZetaMode zeta = ZetaMode::Table;
+    int tableSize = 4096;              ///< intervals of the 1 - zeta table
+    double stepVoxels = 0.5;           ///< step, in units of the grid's shortest voxel edge
+    double extinction = 1.0;           ///< sigma_t per unit density, per world unit
+    openvdb::Vec3d emission{1.0};      ///< constant source L (RGB)
+    openvdb::Vec3d background{0.0};    ///< I0 behind the volume (RGB)
+    double minTransmittance = 1e-6;    ///< early termination; 0 disables
+    bool dense = false;                ///< integrate through a dense copy, without the tree
+    int threads = 0;                   ///< 0: all cores
+};
+
+/// @brief Throws InputError naming the first option with an impossible value.
+void validate(const RenderSettings& settings);
+
+} // namespace zeta

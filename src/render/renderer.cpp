@@ -1,0 +1,301 @@
+#include "render/renderer.h"
+
+#include "core/error.h"
+#include "integrate/optical_table.h"
+#include "integrate/ray_march.h"
+#include "vdb/dense_grid.h"
+#include "vdb/samplers.h"
+#include "vdb/span_topology.h"
+#include "vdb/span_walker.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace zeta {
+
+namespace {
+
+/// Image tiles are the unit of parallel work and of progress.
+constexpr int kTileSize = 16;
+/// Largest image side zeta accepts, in pixels.
+constexpr int kMaxImageSide = 1 << 16;
+/// Largest 1 - zeta table, in intervals.
+constexpr int kMaxTableSize = 1 << 24;
+
+using Clock = std::chrono::steady_clock;
+
+double
+secondsSince(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+bool
+finite(const openvdb::Vec3d& v)
+{
+    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+/// @brief Slab test of o + t d against @a box for t >= 0, in index space.
+/// @details A zero direction component (either sign) only constrains the origin.
+bool
+clipToBox(const openvdb::Vec3d& o, const openvdb::Vec3d& d, const openvdb::BBoxd& box, double& t0, double& t1)
+{
+    t0 = 0.0;
+    t1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            if (o[a] < box.min()[a] || o[a] > box.max()[a]) return false;
+            continue;
+        }
+        double ta = (box.min()[a] - o[a]) / d[a], tb = (box.max()[a] - o[a]) / d[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    return t1 > t0;
+}
+
+/// Everything the per-pixel work reads, shared by all threads.
+struct Frame {
+    Camera camera;
+    const openvdb::math::MapBase* map;  // index <-> world of the density grid
+    openvdb::BBoxd box;                 // support box, index space
+    double dt;                          // world step
+    EmissionAbsorption medium;
+    openvdb::Vec3d I0;
+    int width, height;
+};
+
+/// @brief Integrate every pixel of the frame; Worker is copied once per thread and
+/// provides RayResult trace(const RayLattice&).
+template <typename WorkerT>
+RenderStats
+integrateImage(const Frame& f, const WorkerT& prototype, Image& image, const ProgressCallback& progress)
+{
+    tbb::enumerable_thread_specific<WorkerT> workers(prototype);
+    tbb::enumerable_thread_specific<RenderStats> stats;
+    const int tilesX = (f.width + kTileSize - 1) / kTileSize, tilesY = (f.height + kTileSize - 1) / kTileSize;
+    const int tiles = tilesX * tilesY;
+    std::atomic<int> done{0};
+
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& range) {
+        WorkerT& worker = workers.local();
+        RenderStats& s = stats.local();
+        for (int tile = range.begin(); tile < range.end(); ++tile) {
+            const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+            const int x1 = std::min(x0 + kTileSize, f.width), y1 = std::min(y0 + kTileSize, f.height);
+            for (int j = y0; j < y1; ++j) {
+                for (int i = x0; i < x1; ++i) {
+                    const WorldRay w = f.camera.ray(i, j);
+                    const openvdb::Vec3d o = f.map->applyInverseMap(w.origin);
+                    const openvdb::Vec3d d = f.map->applyInverseJacobian(w.dir);
+                    float* px = image.pixel(i, j);
+                    ++s.rays;
+                    double t0, t1;
+                    if (!clipToBox(o, d, f.box, t0, t1)) {
+                        px[0] = float(f.I0[0]), px[1] = float(f.I0[1]), px[2] = float(f.I0[2]), px[3] = 0.0f;
+                        continue;
+                    }
+                    RayLattice ray{o + d * t0, d, t1 - t0, f.dt};
+                    const RayResult r = worker.trace(ray);
+                    ++s.raysHit;
+                    s.samples += r.samples;
+                    s.spans += r.spans;
+                    s.terminated += r.terminated ? 1 : 0;
+                    s.boxLength += ray.length;
+                    s.spanLength += r.spanLength;
+                    const openvdb::Vec3d rgb = r.C + f.I0 * r.T;
+                    px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]), px[3] = float(r.alpha);
+                }
+            }
+            const int n = ++done;
+            if (progress) progress(double(n) / tiles);
+        }
+    });
+
+    RenderStats total;
+    for (const auto& s : stats) total += s;
+    return total;
+}
+
+/// Sparse path: spans from the leaf-level walk, samples through the tree.
+template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+struct SparseWorker {
+    SpanWalker walker;
+    SamplerT<TreeVoxels> density;
+    ZetaT zeta;
+    EmissionAbsorption medium;
+
+    RayResult trace(const RayLattice& ray)
+    {
+        walker.start(ray.entry, ray.dir, ray.length);
+        return marchRay<RuleT>(ray, walker, density, zeta, medium);
+    }
+};
+
+/// Dense path: every lattice sample, through the dense copy.
+template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+struct DenseWorker {
+    SamplerT<DenseVoxels> density;
+    ZetaT zeta;
+    EmissionAbsorption medium;
+
+    RayResult trace(const RayLattice& ray)
+    {
+        return marchRay<RuleT>(ray, WholeRay(ray.length), density, zeta, medium);
+    }
+};
+
+template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+RenderStats
+renderWith(const DensityVolume& volume, const RenderSettings& s, const Frame& f, const ZetaT& zeta, Image& image,
+           const ProgressCallback& progress, double& setupSeconds)
+{
+    const auto t0 = Clock::now();
+    if (s.dense) {
+        // The voxels the samplers can read inside the support box, plus their stencil reach.
+        openvdb::CoordBBox box = volume.valueVoxels();
+        box.expand(filterRadius(s.sampler) + 1);
+        const DenseGrid dense(volume.grid(), box);
+        setupSeconds = secondsSince(t0);
+        const DenseWorker<RuleT, ZetaT, SamplerT> worker{SamplerT<DenseVoxels>(DenseVoxels(dense)), zeta, f.medium};
+        return integrateImage(f, worker, image, progress);
+    }
+    const SpanTopology topology(volume.grid(), s.sampler);
+    setupSeconds = secondsSince(t0);
+    const SparseWorker<RuleT, ZetaT, SamplerT> worker{SpanWalker(topology),
+                                                      SamplerT<TreeVoxels>(TreeVoxels(volume.grid().tree())),
+                                                      zeta, f.medium};
+    return integrateImage(f, worker, image, progress);
+}
+
+template <typename RuleT, typename ZetaT>
+RenderStats
+dispatchSampler(const DensityVolume& volume, const RenderSettings& s, const Frame& f, const ZetaT& zeta,
+                Image& image, const ProgressCallback& progress, double& setupSeconds)
+{
+    if (s.sampler == SamplerKind::Nearest) {
+        return renderWith<RuleT, ZetaT, NearestSampler>(volume, s, f, zeta, image, progress, setupSeconds);
+    }
+    return renderWith<RuleT, ZetaT, TrilinearSampler>(volume, s, f, zeta, image, progress, setupSeconds);
+}
+
+template <typename RuleT>
+RenderStats
+dispatchZeta(const DensityVolume& volume, const RenderSettings& s, const Frame& f, Image& image,
+             const ProgressCallback& progress, double& setupSeconds)
+{
+    if (s.zeta == ZetaMode::Exact) {
+        return dispatchSampler<RuleT>(volume, s, f, ExactZeta{}, image, progress, setupSeconds);
+    }
+    const auto t0 = Clock::now();
+    const OpticalTable table(f.medium.sigmaPerValue * f.dt * std::max(0.0, double(volume.maxValue())), s.tableSize);
+    const double tableSeconds = secondsSince(t0);
+    RenderStats stats = dispatchSampler<RuleT>(volume, s, f, TableZeta{&table}, image, progress, setupSeconds);
+    setupSeconds += tableSeconds;
+    return stats;
+}
+
+std::string
+str(const openvdb::Vec3d& v)
+{
+    std::ostringstream os;
+    os << v[0] << "," << v[1] << "," << v[2];
+    return os.str();
+}
+
+template <typename T>
+std::string
+str(T v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+} // namespace
+
+void
+validate(const RenderSettings& s)
+{
+    auto fail = [](const std::string& what) { throw InputError(what); };
+    if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide) {
+        fail("--res " + str(s.width) + "x" + str(s.height) + ": each side must be 1 to " + str(kMaxImageSide));
+    }
+    if (!(s.stepVoxels > 0.0) || !std::isfinite(s.stepVoxels)) fail("--step " + str(s.stepVoxels) + ": must be > 0");
+    if (!(s.extinction >= 0.0) || !std::isfinite(s.extinction)) {
+        fail("--extinction " + str(s.extinction) + ": must be finite and >= 0");
+    }
+    if (!finite(s.emission)) fail("--emission " + str(s.emission) + ": must be finite");
+    if (!finite(s.background)) fail("--background " + str(s.background) + ": must be finite");
+    if (!(s.minTransmittance >= 0.0 && s.minTransmittance < 1.0)) {
+        fail("--min-transmittance " + str(s.minTransmittance) + ": must be in [0, 1)");
+    }
+    if (s.tableSize < 1 || s.tableSize > kMaxTableSize) {
+        fail("--table-size " + str(s.tableSize) + ": must be 1 to " + str(kMaxTableSize));
+    }
+    if (s.threads < 0) fail("--threads " + str(s.threads) + ": must be >= 0 (0: all cores)");
+    const CameraSettings& c = s.camera;
+    if (!(c.fovDegrees > 0.0 && c.fovDegrees < 180.0)) fail("--fov " + str(c.fovDegrees) + ": must be in (0, 180)");
+    if (c.orthoWidth && !(*c.orthoWidth > 0.0 && std::isfinite(*c.orthoWidth))) {
+        fail("--ortho " + str(*c.orthoWidth) + ": must be > 0");
+    }
+    if (c.eye && !finite(*c.eye)) fail("--eye " + str(*c.eye) + ": must be finite");
+    if (c.lookat && !finite(*c.lookat)) fail("--lookat " + str(*c.lookat) + ": must be finite");
+    if (!finite(c.up) || !(c.up.length() > 0.0)) fail("--up " + str(c.up) + ": must be a non-zero vector");
+}
+
+RenderResult
+render(const DensityVolume& volume, const RenderSettings& s, const ProgressCallback& progress)
+{
+    validate(s);
+    RenderResult result;
+    result.camera = Camera::resolve(s.camera, volume.worldBounds(), s.width, s.height);
+    result.image = Image(s.width, s.height);
+
+    Frame f{result.camera,
+            volume.grid().transform().baseMap().get(),
+            supportBox(volume.valueVoxels(), s.sampler),
+            s.stepVoxels * volume.minVoxelSize(),
+            EmissionAbsorption{s.extinction, s.emission, volume.grid().background(), s.minTransmittance},
+            s.background,
+            s.width,
+            s.height};
+    if (volume.valueVoxels().empty()) f.box = openvdb::BBoxd();  // nothing to hit
+
+    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    const auto t0 = Clock::now();
+    double setupSeconds = 0.0;
+    arena.execute([&] {
+        result.stats = s.quadrature == Quadrature::Max
+                           ? dispatchZeta<MaxRule>(volume, s, f, result.image, progress, setupSeconds)
+                           : dispatchZeta<RiemannRule>(volume, s, f, result.image, progress, setupSeconds);
+    });
+    result.stats.setupSeconds = setupSeconds;
+    result.stats.seconds = secondsSince(t0) - setupSeconds;
+    result.stats.threads = threads;
+
+    auto& md = result.image.metadata;
+    md = {{"zeta:grid", volume.label()},
+          {"zeta:sampler", s.sampler == SamplerKind::Nearest ? "nearest" : "trilinear"},
+          {"zeta:quadrature", s.quadrature == Quadrature::Max ? "max" : "riemann"},
+          {"zeta:zeta", s.zeta == ZetaMode::Exact ? "exact" : "table " + str(s.tableSize)},
+          {"zeta:step", str(s.stepVoxels) + " voxels = " + str(f.dt) + " world units"},
+          {"zeta:extinction", str(s.extinction)},
+          {"zeta:emission", str(s.emission)},
+          {"zeta:background", str(s.background)},
+          {"zeta:minTransmittance", str(s.minTransmittance)},
+          {"zeta:path", s.dense ? "dense" : "sparse"},
+          {"zeta:camera", result.camera.describe()}};
+    return result;
+}
+
+} // namespace zeta

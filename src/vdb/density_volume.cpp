@@ -1,0 +1,92 @@
+#include "vdb/density_volume.h"
+
+#include "core/error.h"
+#include "vdb/grid_catalog.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace zeta {
+
+DensityVolume
+DensityVolume::load(const std::string& path, const std::string& selector, BadVoxelPolicy policy)
+{
+    const GridCatalog catalog(path);
+    const CatalogEntry& entry = catalog.select(selector);
+    return fromGrid(catalog.read(entry), path + ":" + entry.selector, policy);
+}
+
+DensityVolume
+DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, BadVoxelPolicy policy)
+{
+    if (!grid) throw InputError(label + ": no grid");
+    DensityVolume volume;
+    volume.mLabel = label;
+    if (auto f = openvdb::gridPtrCast<openvdb::FloatGrid>(grid)) {
+        volume.mGrid = f;
+    } else if (auto d = openvdb::gridPtrCast<openvdb::DoubleGrid>(grid)) {
+        // Why float: the samplers read float voxels; sums along the ray stay in double.
+        auto tree = std::make_shared<openvdb::FloatTree>(d->tree());
+        volume.mGrid = openvdb::FloatGrid::create(tree);
+        volume.mGrid->setTransform(d->transform().copy());
+        volume.mGrid->insertMeta(*d);
+        volume.mGrid->setName(d->getName());
+    } else {
+        throw InputError(label + ": grid is a " + grid->valueType() +
+                         " grid; zeta renders scalar float or double grids as density");
+    }
+    if (!volume.mGrid->transform().isLinear()) {
+        throw InputError(label + ": grid has a frustum (non-linear) transform; zeta renders "
+                                 "grids with affine transforms only");
+    }
+    volume.prepare(policy);
+    return volume;
+}
+
+void
+DensityVolume::prepare(BadVoxelPolicy policy)
+{
+    mBadVoxels = validateVoxels(*mGrid, policy);
+    if (policy == BadVoxelPolicy::Refuse && (mBadVoxels.total() > 0 || mBadVoxels.badBackground)) {
+        throw InputError(mLabel + ": " + mBadVoxels.describe() +
+                         "; density must be finite and non-negative (--sanitize renders them as 0)");
+    }
+
+    // Value range and the voxels that carry a value (active, or differing from background).
+    const float background = mGrid->background();
+    mMinValue = mMaxValue = background;
+    mValueVoxels = openvdb::CoordBBox();
+    for (auto iter = mGrid->tree().cbeginValueAll(); iter; ++iter) {
+        const float v = *iter;
+        mMinValue = std::min(mMinValue, v);
+        mMaxValue = std::max(mMaxValue, v);
+        if (iter.isValueOn() || v != background) {
+            openvdb::CoordBBox box;
+            iter.getBoundingBox(box);
+            mValueVoxels.expand(box);
+        }
+    }
+}
+
+openvdb::BBoxd
+DensityVolume::worldBounds() const
+{
+    openvdb::BBoxd world;
+    if (mValueVoxels.empty()) return world;
+    // Corners of the continuous box the voxel values span (voxel centres at integers).
+    const openvdb::Vec3d lo = mValueVoxels.min().asVec3d(), hi = mValueVoxels.max().asVec3d();
+    for (int c = 0; c < 8; ++c) {
+        const openvdb::Vec3d p((c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]);
+        world.expand(mGrid->transform().indexToWorld(p));
+    }
+    return world;
+}
+
+double
+DensityVolume::minVoxelSize() const
+{
+    const openvdb::Vec3d s = mGrid->voxelSize();
+    return std::min({s[0], s[1], s[2]});
+}
+
+} // namespace zeta

@@ -1,0 +1,64 @@
+#pragma once
+/// @file density_volume.h
+/// @brief A scalar density grid loaded, validated and ready to render.
+
+#include "vdb/voxel_validation.h"
+
+#include <openvdb/openvdb.h>
+
+#include <string>
+
+namespace zeta {
+
+/// @brief One scalar grid chosen from a file (or handed over in memory), converted to
+/// float and checked for voxels a fog volume cannot hold.
+/// @details All boxes are in the grid's index space; the transform maps index to world.
+/// The grid is shared, never copied: a DensityVolume is cheap to pass around.
+class DensityVolume {
+public:
+    /// @brief Load a grid from a .vdb file.
+    /// @param path the .vdb file.
+    /// @param selector "" (the grid named "density", else the first scalar grid),
+    ///        "NAME" (the first grid of that name) or "NAME[K]" (its K-th, from 0).
+    /// @param policy what to do with NaN, infinite or negative voxels.
+    /// @throw InputError naming the file and grid for any problem.
+    static DensityVolume load(const std::string& path, const std::string& selector,
+                              BadVoxelPolicy policy);
+
+    /// @brief Wrap a grid already in memory. Double grids are converted to float.
+    /// @throw InputError if the grid is not scalar, is a frustum, or holds bad voxels.
+    static DensityVolume fromGrid(openvdb::GridBase::Ptr grid, const std::string& label,
+                                  BadVoxelPolicy policy);
+
+    const openvdb::FloatGrid& grid() const { return *mGrid; }
+    openvdb::FloatGrid::ConstPtr gridPtr() const { return mGrid; }
+    /// "file.vdb:name" or the label given to fromGrid; used in messages and metadata.
+    const std::string& label() const { return mLabel; }
+    std::string gridName() const { return mGrid->getName(); }
+
+    /// Inclusive index bounding box of voxels and tiles that carry a value: active ones
+    /// and inactive ones whose value differs from the background. Empty if none.
+    const openvdb::CoordBBox& valueVoxels() const { return mValueVoxels; }
+    /// World-space box around the value-carrying voxels (their corners transformed).
+    openvdb::BBoxd worldBounds() const;
+
+    /// Smallest and largest value anywhere in the grid, background included.
+    float minValue() const { return mMinValue; }
+    float maxValue() const { return mMaxValue; }
+    /// The shortest edge of a voxel, in world units (steps are multiples of it).
+    double minVoxelSize() const;
+    /// What validation found (and, with the sanitize policy, replaced by zero).
+    const BadVoxelReport& badVoxels() const { return mBadVoxels; }
+
+private:
+    DensityVolume() = default;
+    void prepare(BadVoxelPolicy policy);
+
+    openvdb::FloatGrid::Ptr mGrid;
+    std::string mLabel;
+    openvdb::CoordBBox mValueVoxels;
+    float mMinValue = 0.0f, mMaxValue = 0.0f;
+    BadVoxelReport mBadVoxels;
+};
+
+} // namespace zeta

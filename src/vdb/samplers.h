@@ -1,0 +1,74 @@
+#pragma once
+/// @file samplers.h
+/// @brief Nearest and trilinear reconstruction in index space, split into stencil fetch and
+/// pure arithmetic, so the sparse tree and the dense copy compute bit-identical samples.
+
+#include "core/convention.h"
+
+#include <openvdb/openvdb.h>
+
+#include <cmath>
+
+namespace zeta {
+
+/// The arithmetic of trilinear interpolation: v[dx + 2*dy + 4*dz] are the values at the
+/// cell corners, f the position inside the cell in [0,1)^3.
+inline double
+trilinearBlend(const float v[8], const openvdb::Vec3d& f)
+{
+    const double x00 = v[0] + (double(v[1]) - v[0]) * f[0];
+    const double x10 = v[2] + (double(v[3]) - v[2]) * f[0];
+    const double x01 = v[4] + (double(v[5]) - v[4]) * f[0];
+    const double x11 = v[6] + (double(v[7]) - v[6]) * f[0];
+    const double y0 = x00 + (x10 - x00) * f[1];
+    const double y1 = x01 + (x11 - x01) * f[1];
+    return y0 + (y1 - y0) * f[2];
+}
+
+/// @brief Trilinear reconstruction over any voxel source with value(Coord).
+template <typename SourceT>
+class TrilinearSampler {
+public:
+    static constexpr SamplerKind kind = SamplerKind::Trilinear;
+    explicit TrilinearSampler(SourceT source) : mSource(std::move(source)) {}
+
+    /// Density at index-space point p.
+    double operator()(const openvdb::Vec3d& p)
+    {
+        const openvdb::Coord c = trilinearCell(p);
+        float v[8];
+        // Stencil fetch: the eight corners of the cell [c, c+1).
+        for (int k = 0; k < 8; ++k) {
+            v[k] = mSource.value(c.offsetBy(k & 1, (k >> 1) & 1, (k >> 2) & 1));
+        }
+        return trilinearBlend(v, p - c.asVec3d());
+    }
+
+private:
+    SourceT mSource;
+};
+
+/// @brief Nearest-voxel reconstruction: voxel i owns [i-1/2, i+1/2).
+template <typename SourceT>
+class NearestSampler {
+public:
+    static constexpr SamplerKind kind = SamplerKind::Nearest;
+    explicit NearestSampler(SourceT source) : mSource(std::move(source)) {}
+
+    double operator()(const openvdb::Vec3d& p) { return mSource.value(nearestVoxel(p)); }
+
+private:
+    SourceT mSource;
+};
+
+/// @brief Voxel source reading the sparse tree through a (per-thread) value accessor.
+class TreeVoxels {
+public:
+    explicit TreeVoxels(const openvdb::FloatTree& tree) : mAccessor(tree) {}
+    float value(const openvdb::Coord& ijk) { return mAccessor.getValue(ijk); }
+
+private:
+    openvdb::tree::ValueAccessor<const openvdb::FloatTree> mAccessor;
+};
+
+} // namespace zeta

@@ -1,0 +1,42 @@
+#pragma once
+/// @file span_topology.h
+/// @brief The leaf-level skip structure a ray walks: where a sampler can read non-background.
+
+#include "core/convention.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/RayIntersector.h>
+
+#include <memory>
+
+namespace zeta {
+
+/// @brief A boolean copy of a density grid's topology, dilated for one sampler.
+/// @details It is active wherever the sampler may read a value other than the background:
+/// the value-carrying voxels and tiles, plus, for trilinear, a one-voxel apron in all 26
+/// directions. OpenVDB's own dilation skips tiles, so the apron around each tile is added
+/// here as six face slabs. The spans OpenVDB's VolumeRayIntersector (at leaf level) finds
+/// in this mask therefore cover every sample that is not background.
+class SpanTopology {
+public:
+    using Ray = openvdb::math::Ray<double>;
+    /// NodeLevel 0: spans are resolved to leaf nodes (8^3 voxels) and leaf-sized tiles.
+    using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, 0, Ray>;
+
+    SpanTopology(const openvdb::FloatGrid& density, SamplerKind sampler);
+
+    SamplerKind sampler() const { return mSampler; }
+    /// True if no voxel carries a value: every ray sees only background.
+    bool empty() const { return !mIntersector; }
+    /// The dilated mask, in the density grid's index space.
+    const openvdb::BoolGrid& mask() const { return *mMask; }
+    /// The intersector every thread copies (copies share the mask; they must not outlive it).
+    const Intersector& prototype() const { return *mIntersector; }
+
+private:
+    SamplerKind mSampler;
+    openvdb::BoolGrid::Ptr mMask;
+    std::unique_ptr<Intersector> mIntersector;
+};
+
+} // namespace zeta

@@ -1,0 +1,64 @@
+#pragma once
+/// @file span_walker.h
+/// @brief Per-thread iterator over the spans of one ray where the volume may be non-background.
+
+#include "core/span.h"
+#include "vdb/span_topology.h"
+
+#include <optional>
+
+namespace zeta {
+
+/// @brief Yields, in order, the spans of an index ray that cross the span topology.
+/// @details One per thread: it owns a copy of OpenVDB's intersector, which is not thread-safe.
+/// Times are the parameter t of the index-space ray origin + t*dir, where dir is the image
+/// of a unit world direction, so t is world distance. Each span is widened by
+/// kSpanPaddingVoxels on both ends (see below), then clipped to [0, tMax].
+class SpanWalker {
+public:
+    /// CAVEAT: the DDA's crossing times and our lattice times round differently; a sample
+    /// within rounding of a span end could fall on the wrong side. Widening spans by this
+    /// much (in voxels along the ray) costs a few extra samples that read the true field,
+    /// and can never drop one.
+    static constexpr double kSpanPaddingVoxels = 1e-6;
+
+    explicit SpanWalker(const SpanTopology& topology)
+        : mShift(spanWalkShift(topology.sampler()))
+    {
+        if (!topology.empty()) mIntersector.emplace(topology.prototype());
+    }
+
+    /// Start walking the ray origin + t*dir (index space) for t in [0, tMax].
+    void start(const openvdb::Vec3d& origin, const openvdb::Vec3d& dir, double tMax)
+    {
+        mTMax = tMax;
+        mActive = false;
+        if (!mIntersector || !(tMax > 0.0)) return;
+        mPad = kSpanPaddingVoxels / dir.length();
+        const SpanTopology::Ray ray(origin + openvdb::Vec3d(mShift), dir, 0.0, tMax);
+        mActive = mIntersector->setIndexRay(ray);
+    }
+
+    /// The next span, or nothing when the ray has no more.
+    std::optional<Span> next()
+    {
+        while (mActive) {
+            double t0, t1;
+            if (!mIntersector->march(t0, t1)) {
+                mActive = false;
+                break;
+            }
+            const double a = std::max(0.0, t0 - mPad), b = std::min(mTMax, t1 + mPad);
+            if (b > a) return Span{a, b};
+        }
+        return std::nullopt;
+    }
+
+private:
+    double mShift;
+    double mTMax = 0.0, mPad = 0.0;
+    bool mActive = false;
+    std::optional<SpanTopology::Intersector> mIntersector;
+};
+
+} // namespace zeta

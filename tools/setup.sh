@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages zeta needs to build, test and compare with vdb_render.
+# Quiet and quick when everything is already present; uses apt-get otherwise.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libopenvdb-dev libboost-dev libboost-iostreams-dev
+  libopenexr-dev libimath-dev libtbb-dev
+  googletest libgtest-dev
+  libpng-dev libcli11-dev
+  libopenvdb-tools
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
