@@ -23,7 +23,7 @@ struct RenderArgs {
     std::string sampler = "trilinear", quadrature = "riemann", zeta = "table";
     std::string tableSize, step, extinction, emission, background, minTransmittance;
     std::string eye, lookat, up, fov, ortho, res, threads;
-    bool dense = false, stats = false, sanitize = false;
+    bool dense = false, stats = false, sanitize = false, fromLevelSet = false;
 };
 
 bool
@@ -105,7 +105,7 @@ run(const RenderArgs& a)
     if (!png.empty()) checkOutput(a.png.empty() ? "-o" : "--png", png, a.input);
 
     const DensityVolume volume = DensityVolume::load(
-        a.input, a.grid, a.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse);
+        a.input, a.grid, a.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse, a.fromLevelSet);
     if (volume.badVoxels().total() > 0 || volume.badVoxels().badBackground) {
         std::cerr << "zeta: warning: " << volume.label() << ": " << volume.badVoxels().describe()
                   << " rendered as 0 (--sanitize)\n";
@@ -159,6 +159,7 @@ addRenderCommand(CLI::App& app)
     cmd->add_option("--res", args->res, "Image size WxH (default 640x480)");
     cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)");
     cmd->add_flag("--stats", args->stats, "Print rays, samples, spans, skipped length, time and rate");
+    cmd->add_flag("--from-level-set", args->fromLevelSet, "Render a level-set grid as the fog volume sdfToFogVolume makes of it");
     cmd->add_flag("--sanitize", args->sanitize, "Render NaN, infinite and negative voxels as 0 instead of refusing");
     return [args] { run(*args); };
 }

@@ -3,21 +3,25 @@
 #include "core/error.h"
 #include "vdb/grid_catalog.h"
 
+#include <openvdb/tools/LevelSetUtil.h>
+
 #include <algorithm>
 #include <limits>
 
 namespace zeta {
 
 DensityVolume
-DensityVolume::load(const std::string& path, const std::string& selector, BadVoxelPolicy policy)
+DensityVolume::load(const std::string& path, const std::string& selector, BadVoxelPolicy policy,
+                    bool levelSetToFog)
 {
     const GridCatalog catalog(path);
     const CatalogEntry& entry = catalog.select(selector);
-    return fromGrid(catalog.read(entry), path + ":" + entry.selector, policy);
+    return fromGrid(catalog.read(entry), path + ":" + entry.selector, policy, levelSetToFog);
 }
 
 DensityVolume
-DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, BadVoxelPolicy policy)
+DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, BadVoxelPolicy policy,
+                        bool levelSetToFog)
 {
     if (!grid) throw InputError(label + ": no grid");
     DensityVolume volume;
@@ -38,6 +42,15 @@ DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, B
     if (!volume.mGrid->transform().isLinear()) {
         throw InputError(label + ": grid has a frustum (non-linear) transform; zeta renders "
                                  "grids with affine transforms only");
+    }
+    if (volume.mGrid->getGridClass() == openvdb::GRID_LEVEL_SET) {
+        if (!levelSetToFog) {
+            throw InputError(label + ": grid is a level set, not a fog volume; --from-level-set renders "
+                                     "the fog volume openvdb::tools::sdfToFogVolume makes of it");
+        }
+        // Why a deep copy: the caller's in-memory grid must not change under it.
+        volume.mGrid = volume.mGrid->deepCopy();
+        openvdb::tools::sdfToFogVolume(*volume.mGrid);
     }
     volume.prepare(policy);
     return volume;

@@ -22,13 +22,15 @@ public:
     ///        "NAME" (the first grid of that name) or "NAME[K]" (its K-th, from 0).
     /// @param policy what to do with NaN, infinite or negative voxels.
     /// @throw InputError naming the file and grid for any problem.
+    /// @param levelSetToFog convert a level-set grid to fog (openvdb::tools::sdfToFogVolume:
+    ///        1 inside, a linear ramp across the narrow band, 0 outside) instead of refusing it.
     static DensityVolume load(const std::string& path, const std::string& selector,
-                              BadVoxelPolicy policy);
+                              BadVoxelPolicy policy, bool levelSetToFog = false);
 
     /// @brief Wrap a grid already in memory. Double grids are converted to float.
     /// @throw InputError if the grid is not scalar, is a frustum, or holds bad voxels.
     static DensityVolume fromGrid(openvdb::GridBase::Ptr grid, const std::string& label,
-                                  BadVoxelPolicy policy);
+                                  BadVoxelPolicy policy, bool levelSetToFog = false);
 
     const openvdb::FloatGrid& grid() const { return *mGrid; }
     openvdb::FloatGrid::ConstPtr gridPtr() const { return mGrid; }

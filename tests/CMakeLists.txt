@@ -1,0 +1,37 @@
+include(GoogleTest)
+
+# Library tests: in-memory volumes, the renderer called directly.
+add_executable(zeta_tests
+  support/test_volumes.cpp
+  support/image_compare.cpp
+  core/convention_test.cpp
+  vdb/span_walker_test.cpp
+  vdb/density_volume_test.cpp
+  integrate/optical_table_test.cpp
+  integrate/ray_march_test.cpp
+  render/analytic_box_test.cpp
+  render/sparse_dense_test.cpp
+  render/determinism_test.cpp
+  render/camera_test.cpp
+)
+target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zeta_tests PRIVATE zeta_lib GTest::gtest_main)
+target_compile_definitions(zeta_tests PRIVATE
+  ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
+  ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# CLI tests: the real executable, run as a user would, on files written by the test.
+add_executable(zeta_cli_tests
+  support/test_volumes.cpp
+  support/image_compare.cpp
+  cli/cli_test.cpp
+)
+target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)
+add_dependencies(zeta_cli_tests zeta)
+target_compile_definitions(zeta_cli_tests PRIVATE
+  ZETA_EXE="$<TARGET_FILE:zeta>"
+  ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
+  ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(zeta_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
