@@ -93,7 +93,8 @@ printGrid(const zeta::CatalogEntry& e, const openvdb::GridBase& g)
         std::cout << "  leaf nodes    " << d->tree().leafCount() << "\n";
         printScalar(*d);
     }
-    std::cout << "  memory        " << bytes(g.memUsage()) << "\n";
+    std::cout << "  stored as     " << (g.saveFloatAsHalf() ? "half float" : "full precision") << "\n";
+    std::cout << "  memory        " << bytes(g.memUsage()) << " in memory\n";
 }
 
 } // namespace

@@ -2,18 +2,15 @@
 
 #include "core/error.h"
 
-#include <openvdb/io/File.h>
-#include <openvdb/io/GridDescriptor.h>
+#include <openvdb/io/Stream.h>
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
 namespace zeta {
 
-namespace {
-
-/// OpenVDB's library-wide registration of grid types, done once before any read.
 void
 initializeOpenVdb()
 {
@@ -23,6 +20,8 @@ initializeOpenVdb()
     }();
     (void)once;
 }
+
+namespace {
 
 std::string
 describeEntries(const std::vector<CatalogEntry>& entries)
@@ -36,13 +35,6 @@ describeEntries(const std::vector<CatalogEntry>& entries)
     return entries.empty() ? std::string("none") : os.str();
 }
 
-/// The name io::File knows the K-th grid of a name by.
-std::string
-uniqueName(const CatalogEntry& e)
-{
-    return e.duplicate == 0 ? e.name : openvdb::io::GridDescriptor::addSuffix(e.name, e.duplicate);
-}
-
 } // namespace
 
 GridCatalog::GridCatalog(const std::string& path) : mPath(path)
@@ -53,11 +45,15 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
 
     try {
-        openvdb::io::File file(path);
-        file.open(/*delayLoad=*/false);
-        const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+        // Why a stream that throws, not io::File: io::File ignores short reads, so a
+        // truncated file gave garbage counts (endless loops, huge allocations) or grids
+        // silently missing their voxels. This stream stops at the first missing byte.
+        std::ifstream in(path, std::ios::binary);
+        in.exceptions(std::ios::failbit | std::ios::badbit);
+        openvdb::io::Stream stream(in, /*delayLoad=*/false);
+        mGrids = *stream.getGrids();
         std::map<std::string, int> seen;
-        for (const auto& g : *grids) {
+        for (const auto& g : mGrids) {
             CatalogEntry e;
             e.name = g->getName();
             e.duplicate = seen[e.name]++;
@@ -66,9 +62,10 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
             e.scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>();
             mEntries.push_back(std::move(e));
         }
-        file.close();
     } catch (const InputError&) {
         throw;
+    } catch (const std::ios_base::failure&) {
+        throw InputError(path + ": not a readable VDB file (it ends before its data does: truncated or damaged)");
     } catch (const std::exception& e) {
         throw InputError(path + ": not a readable VDB file (" + e.what() + ")");
     }
@@ -107,18 +104,10 @@ GridCatalog::select(const std::string& selector) const
 openvdb::GridBase::Ptr
 GridCatalog::read(const CatalogEntry& entry) const
 {
-    try {
-        openvdb::io::File file(mPath);
-        file.open(/*delayLoad=*/false);
-        openvdb::GridBase::Ptr grid = file.readGrid(uniqueName(entry));
-        file.close();
-        if (!grid) throw InputError(mPath + ": grid '" + entry.selector + "' could not be read");
-        return grid;
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw InputError(mPath + ": grid '" + entry.selector + "' is damaged (" + e.what() + ")");
+    for (std::size_t i = 0; i < mEntries.size(); ++i) {
+        if (mEntries[i].name == entry.name && mEntries[i].duplicate == entry.duplicate) return mGrids[i];
     }
+    throw InputError(mPath + ": no grid '" + entry.selector + "'");
 }
 
 } // namespace zeta

@@ -9,6 +9,9 @@
 
 namespace zeta {
 
+/// OpenVDB's one-time registration of grid types; cheap to call again, from any thread.
+void initializeOpenVdb();
+
 /// @brief One grid of a file, as listed before its voxels are read.
 struct CatalogEntry {
     std::string name;      ///< the grid's name (several grids may share it)
@@ -18,7 +21,7 @@ struct CatalogEntry {
     bool scalar = false;   ///< float or double: renderable as density
 };
 
-/// @brief The grids of one .vdb file, in file order.
+/// @brief The grids of one .vdb file, in file order, read whole when the catalog is made.
 /// @throw InputError if the file is missing, is not a VDB file, or is damaged.
 class GridCatalog {
 public:
@@ -32,13 +35,14 @@ public:
     /// @throw InputError listing the grids there are, if none matches.
     const CatalogEntry& select(const std::string& selector) const;
 
-    /// @brief Read one grid with its voxels.
-    /// @throw InputError naming file and grid if reading fails (truncated, corrupt).
+    /// @brief One grid with its voxels: the catalog's own, shared, not a copy.
+    /// @throw InputError if @a entry is not one of this catalog's.
     openvdb::GridBase::Ptr read(const CatalogEntry& entry) const;
 
 private:
     std::string mPath;
     std::vector<CatalogEntry> mEntries;
+    openvdb::GridPtrVec mGrids;  ///< parallel to mEntries
 };
 
 } // namespace zeta

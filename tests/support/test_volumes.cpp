@@ -1,5 +1,7 @@
 #include "support/test_volumes.h"
 
+#include "vdb/grid_catalog.h"
+
 #include <openvdb/io/File.h>
 #include <openvdb/tools/LevelSetSphere.h>
 #include <openvdb/tools/LevelSetUtil.h>
@@ -14,11 +16,7 @@ namespace zeta::test {
 void
 initOpenVdb()
 {
-    static const bool once = [] {
-        openvdb::initialize();
-        return true;
-    }();
-    (void)once;
+    initializeOpenVdb();
 }
 
 namespace {
