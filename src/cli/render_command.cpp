@@ -39,7 +39,7 @@ toSettings(const RenderArgs& a)
     s.sampler = a.sampler == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
     s.quadrature = a.quadrature == "max" ? Quadrature::Max : Quadrature::Riemann;
     s.zeta = a.zeta == "exact" ? ZetaMode::Exact : ZetaMode::Table;
-    if (!a.tableSize.empty()) s.tableSize = parseInt("--table-size", a.tableSize, 1, std::numeric_limits<int>::max());
+    if (!a.tableSize.empty()) s.tableSize = parseInt("--table-size", a.tableSize, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (!a.step.empty()) s.stepVoxels = parseNumber("--step", a.step);
     if (!a.extinction.empty()) s.extinction = parseNumber("--extinction", a.extinction);
     if (!a.emission.empty()) s.emission = parseVec3("--emission", a.emission);
@@ -51,9 +51,9 @@ toSettings(const RenderArgs& a)
     if (!a.fov.empty()) s.camera.fovDegrees = parseNumber("--fov", a.fov);
     if (!a.ortho.empty()) s.camera.orthoWidth = parseNumber("--ortho", a.ortho);
     if (!a.res.empty()) std::tie(s.width, s.height) = parseResolution("--res", a.res);
-    if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, 0, 4096);
+    if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     s.dense = a.dense;
-    validate(s);
+    validate(s);  // ranges are checked here, once, with the same messages as for library callers
     return s;
 }
 

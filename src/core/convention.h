@@ -17,12 +17,21 @@ namespace zeta {
 
 enum class SamplerKind { Nearest, Trilinear };
 
-/// The voxel that owns index point @a p under the nearest sampler: floor(p + 1/2).
+/// The voxel that owns index coordinate @a x under the nearest sampler.
+/// @details Why not floor(x + 1/2): for the double just below 1/2 the sum rounds up to 1.
+/// x - floor(x) is exact, so comparing it with 1/2 puts the boundary exactly at i + 1/2.
+inline int
+nearestIndex(double x)
+{
+    const double f = std::floor(x);
+    return int(f) + (x - f >= 0.5 ? 1 : 0);
+}
+
+/// The voxel that owns index point @a p under the nearest sampler.
 inline openvdb::Coord
 nearestVoxel(const openvdb::Vec3d& p)
 {
-    return openvdb::Coord(int(std::floor(p[0] + 0.5)), int(std::floor(p[1] + 0.5)),
-                          int(std::floor(p[2] + 0.5)));
+    return openvdb::Coord(nearestIndex(p[0]), nearestIndex(p[1]), nearestIndex(p[2]));
 }
 
 /// The lower corner of the trilinear cell holding index point @a p: floor(p).

@@ -102,7 +102,8 @@ addHomogeneousRun(RayResult& r, std::int64_t n, double x, const ZetaT& zeta, con
     const double w = RuleT::weight(x, omz) / omz * nOmz;
     r.C += m.Le * (r.T * w);
     r.alpha += r.T * nOmz;
-    r.T *= 1.0 - nOmz;
+    // zeta^n itself, not 1 - nOmz: that keeps no relative precision once zeta^n is small.
+    r.T *= std::exp(double(n) * logZeta);
     if (!std::isfinite(logZeta)) terminated = m.minTransmittance > 0.0;
     return terminated;
 }

@@ -54,9 +54,10 @@ Camera::resolve(const CameraSettings& s, const openvdb::BBoxd& bounds, int width
         // Far enough back that the whole box is in front of the image plane.
         c.mEye = c.mLookat + kAutoViewAxis * (2.0 * radius + (c.mLookat - centre).length());
     } else {
-        // The bounding sphere fits the narrower of the two fields of view.
+        // The bounding sphere fits the narrower of the two fields of view; seen from a
+        // look-at point off the centre, the sphere about that point holding it does.
         const double halfMin = std::atan(std::min(c.mHalfWidth, c.mHalfHeight));
-        c.mEye = c.mLookat + kAutoViewAxis * (radius / std::sin(halfMin));
+        c.mEye = c.mLookat + kAutoViewAxis * ((radius + (c.mLookat - centre).length()) / std::sin(halfMin));
     }
 
     const openvdb::Vec3d view = c.mLookat - c.mEye;

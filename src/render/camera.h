@@ -29,6 +29,7 @@ public:
     /// @brief Resolve @a settings for an image of @a width x @a height framing @a bounds.
     /// @details Without an eye, the camera looks along -z at the box centre from where the
     /// box's bounding sphere just fits the field of view (orthographic: the width fits it).
+    /// A look-at point off the centre grows the sphere by its distance from the centre.
     /// @throw InputError for a degenerate setup (eye on the look-at point, up along the view).
     static Camera resolve(const CameraSettings& settings, const openvdb::BBoxd& bounds, int width, int height);
 

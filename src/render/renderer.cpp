@@ -27,6 +27,8 @@ constexpr int kTileSize = 16;
 constexpr int kMaxImageSide = 1 << 16;
 /// Largest 1 - zeta table, in intervals.
 constexpr int kMaxTableSize = 1 << 24;
+/// Most worker threads a render asks TBB for.
+constexpr int kMaxThreads = 4096;
 
 using Clock = std::chrono::steady_clock;
 
@@ -43,12 +45,14 @@ finite(const openvdb::Vec3d& v)
 }
 
 /// @brief Slab test of o + t d against @a box for t >= 0, in index space.
-/// @details A zero direction component (either sign) only constrains the origin.
+/// @details A zero direction component (either sign) only constrains the origin. An empty
+/// box (min > max) is never hit: the slabs alone would let oblique rays through it.
 bool
 clipToBox(const openvdb::Vec3d& o, const openvdb::Vec3d& d, const openvdb::BBoxd& box, double& t0, double& t1)
 {
     t0 = 0.0;
     t1 = std::numeric_limits<double>::infinity();
+    if (box.empty()) return false;
     for (int a = 0; a < 3; ++a) {
         if (d[a] == 0.0) {
             if (o[a] < box.min()[a] || o[a] > box.max()[a]) return false;
@@ -241,7 +245,9 @@ validate(const RenderSettings& s)
     if (s.tableSize < 1 || s.tableSize > kMaxTableSize) {
         fail("--table-size " + str(s.tableSize) + ": must be 1 to " + str(kMaxTableSize));
     }
-    if (s.threads < 0) fail("--threads " + str(s.threads) + ": must be >= 0 (0: all cores)");
+    if (s.threads < 0 || s.threads > kMaxThreads) {
+        fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
+    }
     const CameraSettings& c = s.camera;
     if (!(c.fovDegrees > 0.0 && c.fovDegrees < 180.0)) fail("--fov " + str(c.fovDegrees) + ": must be in (0, 180)");
     if (c.orthoWidth && !(*c.orthoWidth > 0.0 && std::isfinite(*c.orthoWidth))) {

@@ -59,8 +59,14 @@ DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, B
 void
 DensityVolume::prepare(BadVoxelPolicy policy)
 {
-    mBadVoxels = validateVoxels(*mGrid, policy);
-    if (policy == BadVoxelPolicy::Refuse && (mBadVoxels.total() > 0 || mBadVoxels.badBackground)) {
+    mBadVoxels = validateVoxels(*mGrid, BadVoxelPolicy::Refuse);
+    const bool bad = mBadVoxels.total() > 0 || mBadVoxels.badBackground;
+    if (bad && policy == BadVoxelPolicy::Sanitize) {
+        // Why a copy: the grid may be the caller's, in memory; sanitizing must not change it.
+        mGrid = mGrid->deepCopy();
+        validateVoxels(*mGrid, BadVoxelPolicy::Sanitize);
+    }
+    if (bad && policy == BadVoxelPolicy::Refuse) {
         throw InputError(mLabel + ": " + mBadVoxels.describe() +
                          "; density must be finite and non-negative (--sanitize renders them as 0)");
     }

@@ -35,7 +35,14 @@ public:
         mActive = false;
         if (!mIntersector || !(tMax > 0.0)) return;
         mPad = kSpanPaddingVoxels / dir.length();
-        const SpanTopology::Ray ray(origin + openvdb::Vec3d(mShift), dir, 0.0, tMax);
+        // Why +0.0 for zero components: Ray::clip scales by 1/dir, and a -0.0 component
+        // (1/dir = -inf) on a face of the mask's box gives 0 * -inf = NaN and then rejects
+        // the ray, though a nearest sample on the lower face reads the voxel inside.
+        openvdb::Vec3d d = dir;
+        for (int a = 0; a < 3; ++a) {
+            if (d[a] == 0.0) d[a] = 0.0;
+        }
+        const SpanTopology::Ray ray(origin + openvdb::Vec3d(mShift), d, 0.0, tMax);
         mActive = mIntersector->setIndexRay(ray);
     }
 

@@ -60,16 +60,22 @@ validateVoxels(openvdb::FloatGrid& grid, BadVoxelPolicy policy)
     BadVoxelReport report;
     const bool sanitize = policy == BadVoxelPolicy::Sanitize;
 
-    // Every stored value: leaf voxels (active or not) and tiles at every level.
+    // Every stored value: leaf voxels (active or not) and tiles at every level. Inactive
+    // tiles holding the background are the background itself, reported once below, not
+    // as the billions of voxels the internal nodes' empty tiles span.
+    const float background = grid.background();
+    const Badness backgroundBadness = classify(background);
     for (auto iter = grid.tree().beginValueAll(); iter; ++iter) {
         const Badness b = classify(*iter);
         if (b == Badness::None) continue;
-        count(report, b, iter.getVoxelCount(), iter.getCoord());
+        const bool isBackground = !iter.isValueOn() && iter.isTileValue() && b == backgroundBadness &&
+                                  (std::isnan(*iter) || *iter == background);
+        if (!isBackground) count(report, b, iter.getVoxelCount(), iter.getCoord());
         if (sanitize) iter.setValue(0.0f);
     }
 
     // The background fills all space outside the tree's nodes.
-    if (classify(grid.background()) != Badness::None) {
+    if (backgroundBadness != Badness::None) {
         report.badBackground = true;
         if (sanitize) openvdb::tools::changeBackground(grid.tree(), 0.0f);
     }

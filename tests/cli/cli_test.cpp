@@ -1,1 +1,823 @@
+/// @file cli_test.cpp
+/// @brief The real `zeta` executable run as a user would: every bad input must end in
+/// exit code 2, one line on stderr that names the problem, and no file written.
+
+#include "support/image_compare.h"
+#include "support/test_volumes.h"
+
+#include <openvdb/openvdb.h>
+
 #include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace zeta::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Seconds = std::chrono::seconds;
+
+/// Long enough for any run in this file on a slow machine; a hang shows as a failure.
+constexpr Seconds kRunTimeout{20};
+/// Small images keep the whole suite fast.
+constexpr int kWidth = 32, kHeight = 24;
+const std::string kRes = std::to_string(kWidth) + "x" + std::to_string(kHeight);
+
+/// The exit code for bad input (see src/cli/main.cpp).
+constexpr int kExitBadInput = 2;
+
+/// @brief How one run of the executable ended, with everything it printed.
+struct RunResult {
+    int exitCode = -1;     ///< valid when the process exited normally
+    int signal = 0;        ///< the signal that ended it, 0 if it exited
+    bool timedOut = false; ///< killed by us after the timeout
+    std::string out, err;
+};
+
+std::ostream&
+operator<<(std::ostream& os, const RunResult& r)
+{
+    return os << "exit " << r.exitCode << ", signal " << r.signal << (r.timedOut ? " (timed out)" : "")
+              << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err << "--------------";
+}
+
+/// @brief Run the zeta executable with @a args (no shell: arguments pass through verbatim),
+/// capturing stdout and stderr separately; kill it after @a timeout.
+RunResult
+runZeta(const std::vector<std::string>& args, Seconds timeout = kRunTimeout)
+{
+    std::vector<std::string> argvStrings{ZETA_EXE};
+    argvStrings.insert(argvStrings.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argvStrings) argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    RunResult result;
+    int outPipe[2], errPipe[2];
+    if (::pipe2(outPipe, O_CLOEXEC) != 0 || ::pipe2(errPipe, O_CLOEXEC) != 0) {
+        ADD_FAILURE() << "pipe: " << std::strerror(errno);
+        return result;
+    }
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, outPipe[1], STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, errPipe[1], STDERR_FILENO);
+    pid_t pid = -1;
+    const int spawned = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(outPipe[1]);
+    ::close(errPipe[1]);
+    if (spawned != 0) {
+        ::close(outPipe[0]);
+        ::close(errPipe[0]);
+        ADD_FAILURE() << "posix_spawn " << argv[0] << ": " << std::strerror(spawned);
+        return result;
+    }
+
+    // Drain both pipes together so a chatty child never blocks on a full pipe.
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    std::array<pollfd, 2> fds{pollfd{outPipe[0], POLLIN, 0}, pollfd{errPipe[0], POLLIN, 0}};
+    std::array<std::string*, 2> sinks{&result.out, &result.err};
+    int openPipes = 2;
+    while (openPipes > 0) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        if (left.count() <= 0) {
+            result.timedOut = true;
+            ::kill(pid, SIGKILL);
+            break;
+        }
+        if (::poll(fds.data(), fds.size(), int(left.count())) < 0 && errno != EINTR) break;
+        for (std::size_t k = 0; k < fds.size(); ++k) {
+            if (fds[k].fd < 0 || fds[k].revents == 0) continue;
+            char buffer[4096];
+            const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
+            if (n > 0) {
+                sinks[k]->append(buffer, std::size_t(n));
+            } else if (n == 0 || errno != EINTR) {
+                ::close(fds[k].fd);
+                fds[k].fd = -1;
+                --openPipes;
+            }
+        }
+    }
+    for (auto& f : fds) {
+        if (f.fd >= 0) ::close(f.fd);
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    if (WIFEXITED(status)) result.exitCode = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+    return result;
+}
+
+std::string
+smokePath()
+{
+    return std::string(ZETA_SHARED_ASSETS) + "/smoke1.vdb";
+}
+
+std::vector<char>
+readBytes(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void
+writeBytes(const std::string& path, const std::vector<char>& bytes)
+{
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+/// Names of the entries of @a folder (files, folders, hidden ones too), sorted.
+std::vector<std::string>
+listFolder(const std::string& folder)
+{
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+/// An atomic writer's temporary file (see src/render/atomic_file.cpp).
+bool
+isTempFile(const std::string& name)
+{
+    return !name.empty() && name[0] == '.' && name.find("zeta-tmp") != std::string::npos;
+}
+
+/// Temporary files left in @a folder (an atomic write must never leave one).
+std::vector<std::string>
+tempFilesIn(const std::string& folder)
+{
+    std::vector<std::string> temps;
+    for (const auto& n : listFolder(folder)) {
+        if (isTempFile(n)) temps.push_back(n);
+    }
+    return temps;
+}
+
+/// What a crash, an uncaught exception or an abort prints.
+bool
+looksLikeCrash(const std::string& err)
+{
+    for (const char* sign : {"terminate", "Aborted", "Segmentation", "core dumped", "what():", "internal error"}) {
+        if (err.find(sign) != std::string::npos) return true;
+    }
+    return false;
+}
+
+/// @brief A refusal as main.cpp promises it: exit 2, exactly one line on stderr containing
+/// @a key, nothing on stdout, no crash.
+void
+expectRefusal(const RunResult& r, const std::string& key)
+{
+    EXPECT_FALSE(r.timedOut) << r;
+    EXPECT_EQ(r.signal, 0) << r;
+    EXPECT_EQ(r.exitCode, kExitBadInput) << r;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr must be one line\n" << r;
+    EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << r;
+    EXPECT_NE(r.err.find("zeta: error: "), std::string::npos) << r;
+    EXPECT_NE(r.err.find(key), std::string::npos) << "stderr does not name '" << key << "'\n" << r;
+    EXPECT_FALSE(looksLikeCrash(r.err)) << r;
+    EXPECT_EQ(r.out, "") << r;
+}
+
+/// A run that succeeded: exit 0, no crash output.
+void
+expectSuccess(const RunResult& r)
+{
+    EXPECT_FALSE(r.timedOut) << r;
+    EXPECT_EQ(r.signal, 0) << r;
+    EXPECT_EQ(r.exitCode, 0) << r;
+    EXPECT_FALSE(looksLikeCrash(r.err)) << r;
+}
+
+bool
+allFinite(const Image& image)
+{
+    return std::all_of(image.rgba.begin(), image.rgba.end(), [](float v) { return std::isfinite(v); });
+}
+
+/// Alpha (1 - T) of the pixel at the image centre.
+float
+centreAlpha(const Image& image)
+{
+    return image.pixel(image.width / 2, image.height / 2)[3];
+}
+
+/// The value of EXR string attribute @a key, "" if absent.
+std::string
+metadataValue(const Image& image, const std::string& key)
+{
+    for (const auto& [k, v] : image.metadata) {
+        if (k == key) return v;
+    }
+    return "";
+}
+
+/// Every PNG begins with these eight bytes.
+constexpr std::array<unsigned char, 8> kPngSignature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+/// Byte offset of the IHDR width and height (big-endian) after signature, length and type.
+constexpr std::size_t kPngWidthOffset = 16, kPngHeightOffset = 20;
+
+std::uint32_t
+bigEndian32(const std::vector<char>& bytes, std::size_t at)
+{
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = (v << 8) | std::uint8_t(bytes[at + k]);
+    return v;
+}
+
+void
+expectPng(const std::string& path, int width, int height)
+{
+    const std::vector<char> bytes = readBytes(path);
+    ASSERT_GT(bytes.size(), kPngHeightOffset + 4) << path;
+    for (std::size_t k = 0; k < kPngSignature.size(); ++k) {
+        EXPECT_EQ(std::uint8_t(bytes[k]), kPngSignature[k]) << path << " byte " << k;
+    }
+    EXPECT_EQ(bigEndian32(bytes, kPngWidthOffset), std::uint32_t(width));
+    EXPECT_EQ(bigEndian32(bytes, kPngHeightOffset), std::uint32_t(height));
+}
+
+/// The side of the test box, in voxels; its interior is what the centre ray crosses.
+constexpr int kBoxSide = 16;
+
+/// A small fog box of constant density (voxel size 1), named "density".
+openvdb::FloatGrid::Ptr
+smallBox(float density)
+{
+    return voxelBox(openvdb::CoordBBox(openvdb::Coord(0), openvdb::Coord(kBoxSide - 1)), density);
+}
+
+/// A vector grid with a few active voxels.
+openvdb::Vec3SGrid::Ptr
+velocityGrid()
+{
+    initOpenVdb();
+    auto grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
+    grid->setName("velocity");
+    auto acc = grid->getAccessor();
+    for (int i = 0; i < kBoxSide; ++i) acc.setValueOn(openvdb::Coord(i, 0, 0), openvdb::Vec3s(1.0f, 0.0f, 0.0f));
+    return grid;
+}
+
+/// @brief Each test gets a fresh scratch folder with an input folder and an empty output
+/// folder; refusals must leave the output folder empty.
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        mRoot = scratchFolder();
+        mIn = mRoot + "/in";
+        mOut = mRoot + "/out";
+        fs::create_directories(mIn);
+        fs::create_directories(mOut);
+    }
+
+    const std::string& inDir() const { return mIn; }
+    const std::string& outDir() const { return mOut; }
+
+    /// Write @a grids as in/NAME and return its path.
+    std::string writeInput(const std::string& name, const openvdb::GridPtrVec& grids) const
+    {
+        const std::string path = mIn + "/" + name;
+        writeVdb(path, grids);
+        return path;
+    }
+
+    /// A small valid fog volume in the input folder.
+    std::string boxInput() const { return writeInput("box.vdb", {smallBox(0.5f)}); }
+
+    /// `render INPUT -o out/image.exr --res 32x24 EXTRA...` (no --res if EXTRA sets one).
+    RunResult render(const std::string& input, const std::vector<std::string>& extra = {},
+                     const std::string& output = "") const
+    {
+        std::vector<std::string> args{"render", input, "-o", output.empty() ? mOut + "/image.exr" : output};
+        if (std::find(extra.begin(), extra.end(), "--res") == extra.end()) {
+            args.push_back("--res");
+            args.push_back(kRes);
+        }
+        args.insert(args.end(), extra.begin(), extra.end());
+        return runZeta(args);
+    }
+
+    void expectOutputEmpty() const { EXPECT_EQ(listFolder(mOut), std::vector<std::string>{}); }
+
+    void skipWithoutSmoke() const
+    {
+        if (!fs::exists(smokePath())) GTEST_SKIP() << "shared asset missing: " << smokePath();
+    }
+
+private:
+    std::string mRoot, mIn, mOut;
+};
+
+// ---------------------------------------------------------------------------------------
+// Help and info
+
+TEST_F(Cli, TopLevelHelpListsSubcommands)
+{
+    const RunResult r = runZeta({"--help"});
+    expectSuccess(r);
+    EXPECT_NE(r.out.find("render"), std::string::npos) << r;
+    EXPECT_NE(r.out.find("info"), std::string::npos) << r;
+}
+
+TEST_F(Cli, RenderHelpListsOptions)
+{
+    const RunResult r = runZeta({"render", "--help"});
+    expectSuccess(r);
+    for (const char* option : {"--output", "--png", "--grid", "--sampler", "--quadrature", "--step", "--extinction",
+                               "--emission", "--eye", "--lookat", "--fov", "--ortho", "--res", "--threads",
+                               "--sanitize", "--from-level-set", "--min-transmittance", "--table-size"}) {
+        EXPECT_NE(r.out.find(option), std::string::npos) << "help lacks " << option << "\n" << r;
+    }
+}
+
+TEST_F(Cli, NoSubcommandIsRefused)
+{
+    expectRefusal(runZeta({}), "subcommand");
+}
+
+TEST_F(Cli, InfoDescribesSmoke)
+{
+    skipWithoutSmoke();
+    const RunResult r = runZeta({"info", smokePath()});
+    expectSuccess(r);
+    EXPECT_EQ(r.err, "");
+    // Labels, and the values this asset is known to have.
+    for (const char* line : {"smoke1.vdb: 1 grid", "grid 'density'", "type          float (scalar: renderable)",
+                             "class         fog volume", "voxel size    (0.47619, 0.47619, 0.47619) (uniform)",
+                             "active voxels 1049275", "leaf nodes    3117", "active tiles  0",
+                             "index bbox    [1,2,1] -> [111,223,112] (111x222x112)", "world bbox    (",
+                             "value range   ", "background    0", "memory        "}) {
+        EXPECT_NE(r.out.find(line), std::string::npos) << "info lacks '" << line << "'\n" << r;
+    }
+}
+
+/// Two grids named 'density': a dense box first, a faint one second.
+class CliDuplicateNames : public Cli {
+protected:
+    static constexpr float kDense = 2.0f, kFaint = 0.01f;
+
+    std::string input() const { return writeInput("twins.vdb", {smallBox(kDense), smallBox(kFaint)}); }
+};
+
+TEST_F(CliDuplicateNames, InfoListsBoth)
+{
+    const RunResult r = runZeta({"info", input()});
+    expectSuccess(r);
+    EXPECT_EQ(r.err, "") << "duplicate names are legal: no warning";
+    EXPECT_NE(r.out.find("2 grids"), std::string::npos) << r;
+    EXPECT_NE(r.out.find("grid 'density'\n"), std::string::npos) << r;
+    EXPECT_NE(r.out.find("grid 'density[1]'\n"), std::string::npos) << r;
+}
+
+TEST_F(CliDuplicateNames, GridSelectorPicksTheKthGrid)
+{
+    const std::string in = input();
+    const std::string first = outDir() + "/first.exr", second = outDir() + "/second.exr";
+    for (const auto& [selector, image] : {std::pair{"density", first}, std::pair{"density[1]", second}}) {
+        const RunResult r = render(in, {"--grid", selector}, image);
+        expectSuccess(r);
+        EXPECT_EQ(r.err, "") << r;
+    }
+    const Image a = readExr(first), b = readExr(second);
+    EXPECT_GT(compareImages(a, b).maxAbs, 0.5) << "density[1] rendered the same grid as density";
+
+    // The centre ray crosses the whole box: alpha = 1 - exp(-sigma * rho * side).
+    const double faintAlpha = -std::expm1(-double(kFaint) * kBoxSide);
+    constexpr double kAlphaTolerance = 0.02;
+    EXPECT_GT(centreAlpha(a), 0.99f);
+    EXPECT_NEAR(centreAlpha(b), faintAlpha, kAlphaTolerance);
+    EXPECT_NE(metadataValue(b, "zeta:grid").find("density[1]"), std::string::npos);
+
+    // Without --grid the first grid named 'density' is the default.
+    const std::string byDefault = outDir() + "/default.exr";
+    expectSuccess(render(in, {}, byDefault));
+    EXPECT_EQ(compareImages(a, readExr(byDefault)).maxAbs, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad input files
+
+TEST_F(Cli, MissingInputIsRefused)
+{
+    const std::string missing = inDir() + "/no-such-volume.vdb";
+    expectRefusal(render(missing), "no-such-volume.vdb: no such file");
+    expectRefusal(runZeta({"info", missing}), "no-such-volume.vdb: no such file");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, DirectoryInputIsRefused)
+{
+    const std::string folder = inDir() + "/folder.vdb";
+    fs::create_directories(folder);
+    expectRefusal(render(folder), "folder.vdb: is a directory");
+    expectRefusal(runZeta({"info", folder}), "folder.vdb: is a directory");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, TextFileIsRefused)
+{
+    const std::string text = inDir() + "/notes.vdb";
+    std::ofstream(text) << "this is a text file, not an OpenVDB file\n";
+    expectRefusal(render(text), "notes.vdb: not a readable VDB file");
+    expectRefusal(runZeta({"info", text}), "notes.vdb: not a readable VDB file");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, TruncatedVdbIsRefusedAtEveryCut)
+{
+    skipWithoutSmoke();
+    const std::vector<char> whole = readBytes(smokePath());
+    constexpr std::size_t kCutNearEnd = 100;
+    // Cuts in the header, the file metadata, the first grid's metadata and topology, and the voxel buffers.
+    const std::vector<std::size_t> cuts{1, 10, 100, 300, 1000, 100000, whole.size() / 2, whole.size() - kCutNearEnd,
+                                        whole.size() - 1};
+    for (const std::size_t cut : cuts) {
+        SCOPED_TRACE("cut at byte " + std::to_string(cut) + " of " + std::to_string(whole.size()));
+        const std::string path = inDir() + "/cut-" + std::to_string(cut) + ".vdb";
+        writeBytes(path, std::vector<char>(whole.begin(), whole.begin() + std::ptrdiff_t(cut)));
+        expectRefusal(render(path), "cut-" + std::to_string(cut) + ".vdb");
+        expectRefusal(runZeta({"info", path}), "cut-" + std::to_string(cut) + ".vdb");
+        expectOutputEmpty();
+    }
+}
+
+TEST_F(Cli, CorruptedVdbNeverCrashes)
+{
+    skipWithoutSmoke();
+    const std::vector<char> whole = readBytes(smokePath());
+    constexpr int kVariants = 6, kFlipsPerVariant = 8;
+    // The header and grid descriptors come first; flips land in the grid data after them.
+    constexpr std::size_t kDataStart = 1000;
+    for (int seed = 1; seed <= kVariants; ++seed) {
+        SCOPED_TRACE("seed " + std::to_string(seed));
+        std::mt19937 rng(seed);
+        std::uniform_int_distribution<std::size_t> where(kDataStart, whole.size() - 1);
+        std::uniform_int_distribution<int> bit(0, 7);
+        std::vector<char> bytes = whole;
+        for (int f = 0; f < kFlipsPerVariant; ++f) {
+            const std::size_t at = where(rng);
+            bytes[at] ^= char(1 << bit(rng));
+        }
+        const std::string path = inDir() + "/corrupt-" + std::to_string(seed) + ".vdb";
+        writeBytes(path, bytes);
+
+        const std::string image = outDir() + "/corrupt-" + std::to_string(seed) + ".exr";
+        const RunResult r = render(path, {}, image);
+        ASSERT_FALSE(r.timedOut) << r;
+        ASSERT_EQ(r.signal, 0) << r;
+        if (r.exitCode == 0) {
+            // The flips hit values that are still valid densities: the image must be sound.
+            const Image picture = readExr(image);
+            EXPECT_EQ(picture.width, kWidth);
+            EXPECT_EQ(picture.height, kHeight);
+            EXPECT_TRUE(allFinite(picture));
+            fs::remove(image);
+        } else {
+            expectRefusal(r, "corrupt-" + std::to_string(seed) + ".vdb");
+        }
+        EXPECT_EQ(tempFilesIn(outDir()), std::vector<std::string>{});
+    }
+    expectOutputEmpty();
+}
+
+// ---------------------------------------------------------------------------------------
+// Grid selection
+
+TEST_F(Cli, FileWithoutScalarGridIsRefused)
+{
+    const std::string in = writeInput("vectors.vdb", {velocityGrid()});
+    const RunResult r = render(in);
+    expectRefusal(r, "no scalar float or double grid");
+    EXPECT_NE(r.err.find("'velocity' (vec3s)"), std::string::npos) << r;
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, UnknownGridIsRefusedListingTheGrids)
+{
+    const std::string in = writeInput("mixed.vdb", {smallBox(0.5f), velocityGrid()});
+    const RunResult r = render(in, {"--grid", "temperature"});
+    expectRefusal(r, "no grid 'temperature'");
+    EXPECT_NE(r.err.find("'density' (float)"), std::string::npos) << r;
+    EXPECT_NE(r.err.find("'velocity' (vec3s)"), std::string::npos) << r;
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, VectorGridIsRefused)
+{
+    const std::string in = writeInput("mixed.vdb", {smallBox(0.5f), velocityGrid()});
+    const RunResult r = render(in, {"--grid", "velocity"});
+    expectRefusal(r, "grid 'velocity' is a vec3s grid");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, LevelSetNeedsFromLevelSet)
+{
+    const std::string sphere = std::string(ZETA_SHARED_ASSETS) + "/sphere_levelset.vdb";
+    if (!fs::exists(sphere)) GTEST_SKIP() << "shared asset missing: " << sphere;
+    const RunResult refused = render(sphere);
+    expectRefusal(refused, "level set");
+    EXPECT_NE(refused.err.find("--from-level-set"), std::string::npos) << refused;
+    expectOutputEmpty();
+
+    const std::string image = outDir() + "/sphere.exr";
+    expectSuccess(render(sphere, {"--from-level-set"}, image));
+    const Image picture = readExr(image);
+    EXPECT_TRUE(allFinite(picture));
+    EXPECT_GT(centreAlpha(picture), 0.0f) << "the centre ray crosses the sphere's interior";
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad option values: refused before any work, naming the option.
+
+struct BadOptionCase {
+    const char* name;               ///< test name suffix
+    std::vector<std::string> args;  ///< added to `render box.vdb -o out/image.exr`
+    const char* key;                ///< what the one stderr line must contain
+};
+
+void
+PrintTo(const BadOptionCase& c, std::ostream* os)
+{
+    *os << c.name;
+}
+
+class CliBadOption : public Cli, public ::testing::WithParamInterface<BadOptionCase> {};
+
+TEST_P(CliBadOption, IsRefused)
+{
+    const std::string in = boxInput();
+    expectRefusal(render(in, GetParam().args), GetParam().key);
+    expectOutputEmpty();
+}
+
+const std::vector<BadOptionCase> kBadOptions{
+    {"ResZeroWidth", {"--res", "0x10"}, "--res '0'"},
+    {"ResNegativeWidth", {"--res", "-5x10"}, "--res '-5'"},
+    {"ResOneNumber", {"--res", "10"}, "--res '10'"},
+    {"ResNotANumber", {"--res", "abcx10"}, "--res 'abc'"},
+    {"StepZero", {"--step", "0"}, "--step 0"},
+    {"StepNegative", {"--step", "-1"}, "--step -1"},
+    {"StepNaN", {"--step", "nan"}, "--step 'nan'"},
+    {"StepInf", {"--step", "inf"}, "--step 'inf'"},
+    {"StepOverflow", {"--step", "1e999"}, "--step '1e999'"},
+    {"StepTrailingText", {"--step", "0.5abc"}, "--step '0.5abc'"},
+    {"ExtinctionNegative", {"--extinction", "-1"}, "--extinction -1"},
+    {"FovZero", {"--fov", "0"}, "--fov 0"},
+    {"Fov180", {"--fov", "180"}, "--fov 180"},
+    {"EmissionTwoNumbers", {"--emission", "1,2"}, "--emission '1,2'"},
+    {"EmissionNaN", {"--emission", "1,nan,1"}, "--emission '1,nan,1'"},
+    {"ThreadsNegative", {"--threads", "-1"}, "--threads -1: must be 0 (all cores) to 4096"},
+    {"TableSizeZero", {"--table-size", "0"}, "--table-size 0: must be 1 to 16777216"},
+    {"MinTransmittanceOne", {"--min-transmittance", "1"}, "--min-transmittance 1"},
+    {"OrthoZero", {"--ortho", "0"}, "--ortho 0"},
+    {"UpZero", {"--up", "0,0,0"}, "--up 0,0,0"},
+    {"EyeAtLookat", {"--eye", "1,2,3", "--lookat", "1,2,3"}, "--eye and --lookat are the same point"},
+    {"UnknownOption", {"--bogus"}, "--bogus"},
+    {"UnknownSampler", {"--sampler", "cubic"}, "--sampler: cubic"},
+    {"UnknownQuadrature", {"--quadrature", "simpson"}, "--quadrature: simpson"},
+    {"OptionWithoutValue", {"--step"}, "--step"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Values, CliBadOption, ::testing::ValuesIn(kBadOptions),
+                         [](const ::testing::TestParamInfo<BadOptionCase>& info) { return info.param.name; });
+
+// ---------------------------------------------------------------------------------------
+// Outputs that cannot be written
+
+TEST_F(Cli, OutputFolderMissingIsRefused)
+{
+    const std::string in = boxInput();
+    expectRefusal(render(in, {}, outDir() + "/missing-folder/image.exr"), "missing-folder does not exist");
+    expectRefusal(render(in, {"--png", outDir() + "/missing-folder/image.png"}), "missing-folder does not exist");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, OutputThatIsAFolderIsRefused)
+{
+    const std::string in = boxInput();
+    const std::string folder = outDir() + "/taken.exr";
+    fs::create_directories(folder);
+    expectRefusal(render(in, {}, folder), "taken.exr: is a folder");
+    EXPECT_TRUE(fs::is_directory(folder));
+    EXPECT_EQ(listFolder(folder), std::vector<std::string>{});
+    EXPECT_EQ(listFolder(outDir()), std::vector<std::string>{"taken.exr"});
+}
+
+TEST_F(Cli, OutputWithBadExtensionIsRefused)
+{
+    const std::string in = boxInput();
+    expectRefusal(render(in, {}, outDir() + "/image.jpg"), "image.jpg: the output must end in .exr or .png");
+    expectRefusal(render(in, {"--png", outDir() + "/preview.jpg"}), "--png");
+    expectRefusal(render(in, {"--png", outDir() + "/b.png"}, outDir() + "/a.png"), "give one PNG output");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, OutputOverTheInputIsRefused)
+{
+    const std::vector<char> original = readBytes(boxInput());
+    // A .vdb name is refused by its extension; a VDB named .exr or .png must be recognised as the input.
+    for (const std::string name : {"box.vdb", "volume.exr", "volume.png"}) {
+        SCOPED_TRACE(name);
+        const std::string in = inDir() + "/" + name;
+        writeBytes(in, original);
+        // A different spelling of the same path, so only the file's identity can tell.
+        const std::string same = inDir() + "/../in/./" + name;
+        expectRefusal(render(in, {}, same), name);
+        EXPECT_EQ(readBytes(in), original) << "the input was changed";
+        EXPECT_EQ(tempFilesIn(inDir()), std::vector<std::string>{});
+    }
+    expectRefusal(render(inDir() + "/volume.png", {"--png", inDir() + "/volume.png"}), "is the input file");
+    EXPECT_EQ(readBytes(inDir() + "/volume.png"), original);
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, OutputFolderWithoutWritePermissionIsRefused)
+{
+    // Root may write anywhere, so a read-only folder proves nothing there.
+    if (::geteuid() == 0) GTEST_SKIP() << "running as root: permissions are not enforced";
+    const std::string in = boxInput();
+    const std::string locked = outDir() + "/locked";
+    fs::create_directories(locked);
+    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
+    const RunResult r = render(in, {}, locked + "/image.exr");
+    fs::permissions(locked, fs::perms::owner_all);
+    expectRefusal(r, "is not writable");
+    EXPECT_EQ(listFolder(locked), std::vector<std::string>{});
+}
+
+// ---------------------------------------------------------------------------------------
+// Voxels a fog volume cannot hold
+
+/// Where the bad values go: single leaf voxels, or one whole tile.
+enum class BadPlace { Voxels, Tile };
+
+struct BadVoxelCase {
+    const char* name;
+    float value;
+    BadPlace place;
+    const char* kind;  ///< the word the message uses: "NaN", "infinite", "negative"
+};
+
+void
+PrintTo(const BadVoxelCase& c, std::ostream* os)
+{
+    *os << c.name;
+}
+
+/// Bad leaf voxels per case (inside the box, so they replace good ones).
+constexpr int kBadVoxels = 3;
+/// A level-1 tile spans one leaf node: 8^3 voxels.
+constexpr int kTileLevel = 1;
+constexpr std::uint64_t kTileVoxels = 512;
+
+class CliBadVoxels : public Cli, public ::testing::WithParamInterface<BadVoxelCase> {
+protected:
+    /// The small box with the case's bad values, and how many voxels they cover.
+    std::string input(std::uint64_t& count) const
+    {
+        const BadVoxelCase& c = GetParam();
+        auto grid = smallBox(0.5f);
+        if (c.place == BadPlace::Voxels) {
+            auto acc = grid->getAccessor();
+            for (int k = 0; k < kBadVoxels; ++k) acc.setValueOn(openvdb::Coord(k + 4, 7, 7), c.value);
+            count = kBadVoxels;
+        } else {
+            // Beside the box, at a leaf-aligned origin, so it stays a tile.
+            grid->tree().addTile(kTileLevel, openvdb::Coord(kBoxSide, 0, 0), c.value, /*active=*/true);
+            count = kTileVoxels;
+        }
+        return writeInput(std::string(c.name) + ".vdb", {grid});
+    }
+};
+
+TEST_P(CliBadVoxels, RefusedByDefault)
+{
+    std::uint64_t count = 0;
+    const std::string in = input(count);
+    const RunResult r = render(in);
+    expectRefusal(r, std::to_string(count) + " " + GetParam().kind);
+    EXPECT_NE(r.err.find("--sanitize"), std::string::npos) << "the message should say how to go on\n" << r;
+    expectOutputEmpty();
+}
+
+TEST_P(CliBadVoxels, SanitizeRendersAndWarns)
+{
+    std::uint64_t count = 0;
+    const std::string in = input(count);
+    const std::string image = outDir() + "/image.exr";
+    const RunResult r = render(in, {"--sanitize"}, image);
+    expectSuccess(r);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one warning line\n" << r;
+    EXPECT_NE(r.err.find("zeta: warning: "), std::string::npos) << r;
+    EXPECT_NE(r.err.find(std::to_string(count) + " " + GetParam().kind), std::string::npos) << r;
+    ASSERT_TRUE(fs::exists(image)) << r;
+    const Image picture = readExr(image);
+    EXPECT_TRUE(allFinite(picture));
+    EXPECT_GT(channelMean(picture, 3), 0.0) << "the good voxels still render";
+    EXPECT_EQ(listFolder(outDir()), std::vector<std::string>{"image.exr"});
+}
+
+const std::vector<BadVoxelCase> kBadVoxelCases{
+    {"NaNVoxels", std::numeric_limits<float>::quiet_NaN(), BadPlace::Voxels, "NaN"},
+    {"InfVoxels", std::numeric_limits<float>::infinity(), BadPlace::Voxels, "infinite"},
+    {"NegativeVoxels", -1.0f, BadPlace::Voxels, "negative"},
+    {"NaNTile", std::numeric_limits<float>::quiet_NaN(), BadPlace::Tile, "NaN"},
+    {"InfTile", std::numeric_limits<float>::infinity(), BadPlace::Tile, "infinite"},
+    {"NegativeTile", -1.0f, BadPlace::Tile, "negative"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Values, CliBadVoxels, ::testing::ValuesIn(kBadVoxelCases),
+                         [](const ::testing::TestParamInfo<BadVoxelCase>& info) { return info.param.name; });
+
+TEST_F(Cli, MixedBadVoxelsAreAllCounted)
+{
+    auto grid = smallBox(0.5f);
+    auto acc = grid->getAccessor();
+    acc.setValueOn(openvdb::Coord(1, 1, 1), std::numeric_limits<float>::quiet_NaN());
+    acc.setValueOn(openvdb::Coord(2, 2, 2), std::numeric_limits<float>::infinity());
+    acc.setValueOn(openvdb::Coord(3, 3, 3), -std::numeric_limits<float>::infinity());
+    acc.setValueOn(openvdb::Coord(4, 4, 4), -0.25f);
+    const std::string in = writeInput("mixed.vdb", {grid});
+    expectRefusal(render(in), "1 NaN, 2 infinite, 1 negative voxels");
+    expectOutputEmpty();
+}
+
+// ---------------------------------------------------------------------------------------
+// Outputs that are written
+
+TEST_F(Cli, PngOutputIsAValidPng)
+{
+    const std::string in = boxInput();
+    const std::string png = outDir() + "/image.png";
+    const RunResult r = render(in, {}, png);
+    expectSuccess(r);
+    EXPECT_NE(r.out.find("zeta: wrote " + png), std::string::npos) << r;
+    expectPng(png, kWidth, kHeight);
+    EXPECT_EQ(listFolder(outDir()), std::vector<std::string>{"image.png"});
+}
+
+TEST_F(Cli, ExrAndPngTogether)
+{
+    const std::string in = boxInput();
+    const std::string exr = outDir() + "/image.exr", png = outDir() + "/preview.png";
+    expectSuccess(render(in, {"--png", png}, exr));
+    const Image picture = readExr(exr);
+    EXPECT_EQ(picture.width, kWidth);
+    EXPECT_EQ(picture.height, kHeight);
+    EXPECT_TRUE(allFinite(picture));
+    expectPng(png, kWidth, kHeight);
+    EXPECT_EQ(listFolder(outDir()), (std::vector<std::string>{"image.exr", "preview.png"}));
+}
+
+TEST_F(Cli, ExrHeaderRecordsHowItWasMade)
+{
+    skipWithoutSmoke();
+    const std::string exr = outDir() + "/smoke.exr";
+    expectSuccess(render(smokePath(), {"--step", "0.75", "--sampler", "nearest", "--quadrature", "max", "--fov", "30"},
+                         exr));
+    const Image picture = readExr(exr);
+    EXPECT_EQ(picture.width, kWidth);
+    EXPECT_EQ(picture.height, kHeight);
+    EXPECT_GT(channelMean(picture, 3), 0.0) << "the smoke is in view";
+    EXPECT_EQ(metadataValue(picture, "zeta:grid"), smokePath() + ":density");
+    EXPECT_EQ(metadataValue(picture, "zeta:step").rfind("0.75 voxels", 0), 0u) << metadataValue(picture, "zeta:step");
+    EXPECT_EQ(metadataValue(picture, "zeta:quadrature"), "max");
+    EXPECT_EQ(metadataValue(picture, "zeta:sampler"), "nearest");
+    const std::string camera = metadataValue(picture, "zeta:camera");
+    EXPECT_EQ(camera.rfind("perspective", 0), 0u) << camera;
+    EXPECT_NE(camera.find("fov=30"), std::string::npos) << camera;
+    EXPECT_EQ(tempFilesIn(outDir()), std::vector<std::string>{});
+}
+
+} // namespace
+} // namespace zeta::test

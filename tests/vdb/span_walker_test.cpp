@@ -1,1 +1,527 @@
+/// The leaf-level span walk: for every ray, the spans are ordered, disjoint, inside [0, tMax],
+/// and cover every point where the sampler reads a value other than the background.
+/// Each test pins one edge case of the walk (signed zeros, grazing faces, tile aprons, ...).
+
+#include "support/test_volumes.h"
+#include "vdb/samplers.h"
+#include "vdb/span_topology.h"
+#include "vdb/span_walker.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <vector>
+
+namespace zeta {
+namespace {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using openvdb::Vec3d;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Voxels along a leaf node's edge.
+constexpr double kLeafSide = 8.0;
+
+/// Evenly spaced sample times per ray, on top of the exact boundary crossings.
+constexpr int kSamplesPerRay = 10000;
+
+double
+below(double x)
+{
+    return std::nextafter(x, -kInf);
+}
+
+double
+above(double x)
+{
+    return std::nextafter(x, kInf);
+}
+
+const char*
+name(SamplerKind kind)
+{
+    return kind == SamplerKind::Nearest ? "nearest" : "trilinear";
+}
+
+/// What one ray's walk gave, and what the dense sampling of the ray saw.
+struct RayCheck {
+    std::vector<Span> spans;
+    int valueSamples = 0;  ///< samples that read a value other than the background
+    int uncovered = 0;     ///< of which outside every span
+
+    bool covers(double t) const
+    {
+        for (const Span& s : spans) {
+            if (s.t0 <= t && t < s.t1) return true;
+        }
+        return false;
+    }
+    double spanLength() const
+    {
+        double sum = 0.0;
+        for (const Span& s : spans) sum += s.t1 - s.t0;
+        return sum;
+    }
+};
+
+/// Times in [0, tMax) to sample: an even grid, plus every crossing of a half-integer plane
+/// (the nearest and trilinear boundaries) and the doubles either side of it.
+std::vector<double>
+sampleTimes(const Vec3d& origin, const Vec3d& dir, double tMax)
+{
+    std::vector<double> times;
+    for (int k = 0; k < kSamplesPerRay; ++k) times.push_back(tMax * k / kSamplesPerRay);
+    for (int a = 0; a < 3; ++a) {
+        if (dir[a] == 0.0) continue;
+        const double lo = std::min(origin[a], origin[a] + dir[a] * tMax);
+        const double hi = std::max(origin[a], origin[a] + dir[a] * tMax);
+        for (double plane = std::floor(2.0 * lo) / 2.0; plane <= hi; plane += 0.5) {
+            const double t = (plane - origin[a]) / dir[a];
+            for (const double s : {below(t), t, above(t)}) {
+                if (s >= 0.0 && s < tMax) times.push_back(s);
+            }
+        }
+    }
+    return times;
+}
+
+std::string
+describe(const std::vector<Span>& spans)
+{
+    std::ostringstream os;
+    os.precision(17);
+    for (const Span& s : spans) os << " [" << s.t0 << ", " << s.t1 << ")";
+    return spans.empty() ? std::string(" none") : os.str();
+}
+
+template <typename SamplerT>
+void
+sampleRay(const openvdb::FloatGrid& grid, SamplerT sampler, const Vec3d& origin, const Vec3d& dir, double tMax,
+          RayCheck& r)
+{
+    const double background = grid.background();
+    std::ostringstream firstMiss;
+    firstMiss.precision(17);
+    for (const double t : sampleTimes(origin, dir, tMax)) {
+        const Vec3d p = origin + dir * t;
+        const double v = sampler(p);
+        if (v == background) continue;
+        ++r.valueSamples;
+        if (r.covers(t)) continue;
+        if (r.uncovered++ == 0) firstMiss << "t = " << t << " at " << p << " reads " << v;
+    }
+    EXPECT_EQ(r.uncovered, 0) << r.uncovered << " non-background samples outside every span, first "
+                              << firstMiss.str() << "; spans:" << describe(r.spans);
+}
+
+/// Walk one ray and check its spans against the sampler of the topology's kind.
+RayCheck
+checkRay(const openvdb::FloatGrid& grid, const SpanTopology& topology, const Vec3d& origin, const Vec3d& dir,
+         double tMax)
+{
+    RayCheck r;
+    SpanWalker walker(topology);
+    walker.start(origin, dir, tMax);
+    while (auto s = walker.next()) r.spans.push_back(*s);
+
+    for (std::size_t k = 0; k < r.spans.size(); ++k) {
+        const Span& s = r.spans[k];
+        EXPECT_LE(0.0, s.t0) << "span " << k << ":" << describe(r.spans);
+        EXPECT_LT(s.t0, s.t1) << "span " << k << ":" << describe(r.spans);
+        EXPECT_LE(s.t1, tMax) << "span " << k << ":" << describe(r.spans);
+        if (k > 0) EXPECT_LE(r.spans[k - 1].t1, s.t0) << "spans " << k - 1 << ", " << k << ":" << describe(r.spans);
+    }
+    if (topology.sampler() == SamplerKind::Nearest) {
+        sampleRay(grid, NearestSampler<TreeVoxels>(TreeVoxels(grid.tree())), origin, dir, tMax, r);
+    } else {
+        sampleRay(grid, TrilinearSampler<TreeVoxels>(TreeVoxels(grid.tree())), origin, dir, tMax, r);
+    }
+    return r;
+}
+
+/// A grid with the span topologies of both samplers, built once per test.
+class Walkable {
+public:
+    explicit Walkable(openvdb::FloatGrid::Ptr grid)
+        : mGrid(std::move(grid)), mTrilinear(*mGrid, SamplerKind::Trilinear), mNearest(*mGrid, SamplerKind::Nearest)
+    {
+    }
+
+    const SpanTopology& topology(SamplerKind kind) const
+    {
+        return kind == SamplerKind::Nearest ? mNearest : mTrilinear;
+    }
+
+    RayCheck check(SamplerKind kind, const Vec3d& origin, const Vec3d& dir, double tMax) const
+    {
+        std::ostringstream what;
+        what.precision(17);
+        what << name(kind) << " ray " << origin << " + t " << dir << ", tMax " << tMax;
+        SCOPED_TRACE(what.str());
+        return checkRay(*mGrid, topology(kind), origin, dir, tMax);
+    }
+
+    /// Check the ray under both samplers; returns how many samples saw a value, per sampler.
+    struct Seen {
+        int trilinear = 0, nearest = 0;
+    };
+    Seen checkBoth(const Vec3d& origin, const Vec3d& dir, double tMax) const
+    {
+        return {check(SamplerKind::Trilinear, origin, dir, tMax).valueSamples,
+                check(SamplerKind::Nearest, origin, dir, tMax).valueSamples};
+    }
+
+    const openvdb::FloatGrid& grid() const { return *mGrid; }
+
+private:
+    openvdb::FloatGrid::Ptr mGrid;
+    SpanTopology mTrilinear, mNearest;
+};
+
+/// Unit vector along axis @a a, with sign @a s.
+Vec3d
+axisDir(int a, double s)
+{
+    Vec3d d(0.0);
+    d[a] = s;
+    return d;
+}
+
+/// How far before the data axis-aligned rays start, and how long they run.
+constexpr double kLeadIn = 20.0;
+
+/// Check rays along +/-axis through @a through, for every axis, under both samplers; each
+/// runs over [centre - extent/2, centre + extent/2] on its axis, plus kLeadIn either side.
+Walkable::Seen
+checkAxisRays(const Walkable& w, const Vec3d& through, double centre, double extent)
+{
+    Walkable::Seen seen;
+    for (int a = 0; a < 3; ++a) {
+        for (const double s : {1.0, -1.0}) {
+            Vec3d origin = through;
+            origin[a] = centre - s * (extent / 2 + kLeadIn);
+            const Walkable::Seen r = w.checkBoth(origin, axisDir(a, s), extent + 2 * kLeadIn);
+            seen.trilinear += r.trilinear;
+            seen.nearest += r.nearest;
+        }
+    }
+    return seen;
+}
+
+TEST(SpanWalker, SingleVoxelAxisRaysBothDirections)
+{
+    const Coord v(3, 4, 5);
+    const Walkable w(test::voxelBox(CoordBBox(v, v), 1.0f));
+    // Offsets across the voxel's reach: nearest owns [-1/2, 1/2), trilinear (-1, 1).
+    const double offsets[] = {below(-1.0), -1.0, above(-1.0), -0.75, below(-0.5), -0.5, 0.0,
+                              0.25,        below(0.5), 0.5,   0.99,  below(1.0),  1.0};
+    int trilinearSeen = 0, nearestSeen = 0;
+    for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        for (const double ob : offsets) {
+            for (const double oc : {0.0, 0.4, -0.9}) {
+                for (const double s : {1.0, -1.0}) {
+                    Vec3d origin = v.asVec3d();
+                    origin[a] -= s * kLeadIn;
+                    origin[b] += ob;
+                    origin[c] += oc;
+                    const Walkable::Seen r = w.checkBoth(origin, axisDir(a, s), 2 * kLeadIn);
+                    trilinearSeen += r.trilinear;
+                    nearestSeen += r.nearest;
+                }
+            }
+        }
+    }
+    EXPECT_GT(trilinearSeen, 0);
+    EXPECT_GT(nearestSeen, 0);
+}
+
+TEST(SpanWalker, SignedZeroDirectionComponentsOnLeafFaces)
+{
+    // Voxels on the lower faces of their leaf: the nearest walk's shifted leaf face is then
+    // the lower face of voxel 0's ownership, y = -1/2, and so the ray's own plane.
+    const Walkable w(test::voxelBox(CoordBBox(Coord(0), Coord(2)), 1.0f));
+    const double across[] = {-1.0, above(-1.0), -0.5, below(-0.5), 0.0, 1.0, below(2.5), 2.5, 3.0};
+    int nearestSeen = 0;
+    for (int a = 0; a < 3; ++a) {
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        for (const double zb : {0.0, -0.0}) {
+            for (const double zc : {0.0, -0.0}) {
+                for (const double s : {1.0, -1.0}) {
+                    for (const double ob : across) {
+                        Vec3d origin(1.0), dir;
+                        origin[a] = 1.0 - s * kLeadIn;
+                        origin[b] = ob;
+                        origin[c] = 1.0;
+                        dir[a] = s;
+                        dir[b] = zb;
+                        dir[c] = zc;
+                        nearestSeen += w.checkBoth(origin, dir, 2 * kLeadIn).nearest;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(nearestSeen, 0);
+}
+
+TEST(SpanWalker, GrazingRaysAlongLeafFaces)
+{
+    // A box not aligned to leaves: leaf faces at 0, 8, 16 cut through it, box faces between.
+    const CoordBBox box(Coord(3, -5, 7), Coord(21, 12, 18));
+    const Walkable w(test::voxelBox(box, 0.5f));
+    const double ys[] = {-8.0, -6.0, -5.5, below(-5.5), -5.0, -0.5, 0.0, 7.5, 8.0, below(8.0), 12.5, 13.0, 16.0};
+    const double zs[] = {6.0, 6.5, 7.5, 8.0, 15.5, 16.0, 18.5, 19.0};
+    int trilinearSeen = 0, nearestSeen = 0;
+    for (const double y : ys) {
+        for (const double z : zs) {
+            for (const double s : {1.0, -1.0}) {
+                // Along x, grazing the planes y and z; along z, grazing y and x = z's value.
+                const Walkable::Seen alongX = w.checkBoth(Vec3d(12.0 - s * 30.0, y, z), axisDir(0, s), 60.0);
+                const Walkable::Seen alongZ = w.checkBoth(Vec3d(z, y, 12.0 - s * 30.0), axisDir(2, s), 60.0);
+                trilinearSeen += alongX.trilinear + alongZ.trilinear;
+                nearestSeen += alongX.nearest + alongZ.nearest;
+            }
+        }
+    }
+    EXPECT_GT(trilinearSeen, 0);
+    EXPECT_GT(nearestSeen, 0);
+}
+
+TEST(SpanWalker, GrazingRaysAlongTileFaces)
+{
+    const CoordBBox tiles(Coord(0), Coord(15));
+    const Walkable w(test::tileBox(tiles, 0.5f));
+    ASSERT_EQ(w.grid().tree().leafCount(), 0u) << "the box must be tiles only";
+    // tileMin - 1 bounds the trilinear apron, tileMin - 1/2 the nearest ownership.
+    const double faces[] = {-1.0, above(-1.0), -0.5, below(-0.5), 0.0, 8.0, 15.0, 15.5, below(16.0), 16.0, 16.5};
+    int trilinearSeen = 0, nearestSeen = 0;
+    for (const double y : faces) {
+        for (const double z : {-0.5, 0.0, 7.5, 8.0, 15.5}) {
+            for (const double zero : {0.0, -0.0}) {
+                for (const double s : {1.0, -1.0}) {
+                    const Walkable::Seen r = w.checkBoth(Vec3d(8.0 - s * 30.0, y, z), Vec3d(s, zero, zero), 60.0);
+                    trilinearSeen += r.trilinear;
+                    nearestSeen += r.nearest;
+                }
+            }
+        }
+    }
+    EXPECT_GT(trilinearSeen, 0);
+    EXPECT_GT(nearestSeen, 0);
+}
+
+TEST(SpanWalker, TrilinearApronAroundTileIsCovered)
+{
+    const Walkable w(test::tileBox(CoordBBox(Coord(0), Coord(15)), 0.5f));
+    ASSERT_EQ(w.grid().tree().leafCount(), 0u);
+    const auto& mask = w.topology(SamplerKind::Trilinear).mask().tree();
+    // The apron shell: faces, edges and corners of the box grown by one.
+    for (const Coord& c : {Coord(-1, 8, 8), Coord(16, 8, 8), Coord(8, -1, 8), Coord(-1, -1, 8), Coord(-1, -1, -1),
+                           Coord(16, 16, 16)}) {
+        EXPECT_TRUE(mask.isValueOn(c)) << "apron voxel " << c;
+    }
+    EXPECT_FALSE(mask.isValueOn(Coord(-2, 8, 8))) << "the apron is one voxel thick";
+    // Rays through the slab (tileMin - 1, tileMin) on a face, an edge and a corner.
+    for (const Vec3d& p : {Vec3d(-0.5, 8.0, 8.0), Vec3d(-0.5, -0.5, 8.0), Vec3d(-0.25, -0.75, -0.5)}) {
+        for (int a = 0; a < 3; ++a) {
+            if (p[a] >= 0.0) continue;  // only rays that stay inside the slab on axis a
+            const int b = (a + 1) % 3;
+            const RayCheck r = w.check(SamplerKind::Trilinear, p - axisDir(b, 30.0), axisDir(b, 1.0), 60.0);
+            EXPECT_GT(r.valueSamples, 0) << "the apron slab must read density at " << p;
+            EXPECT_FALSE(r.spans.empty());
+        }
+    }
+}
+
+TEST(SpanWalker, DiagonalRayClipsOnlyCornerOfVoxelReach)
+{
+    // v on a leaf corner: the corner of its trilinear reach, (v-1, v)^3, lies in a leaf that
+    // only the vertex neighbours of the 26-neighbourhood dilation reach.
+    const Coord v(16, 16, 16);
+    const Walkable w(test::voxelBox(CoordBBox(v, v), 1.0f));
+    ASSERT_EQ(w.grid().tree().probeConstLeaf(Coord(15, 15, 15)), nullptr);
+    /// How deep into the reach the rays cut (from the far corner, in voxels per axis).
+    constexpr double kCornerDepth = 0.05;
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3d s((corner & 1) ? 1.0 : -1.0, (corner & 2) ? 1.0 : -1.0, (corner & 4) ? 1.0 : -1.0);
+        const Vec3d p = v.asVec3d() + s * (1.0 - kCornerDepth);
+        // Perpendicular to the corner's diagonal: inside the reach only near p.
+        for (const Vec3d& d : {Vec3d(s[1], -s[0], 0.0), Vec3d(0.0, s[2], -s[1])}) {
+            const Vec3d dir = d / d.length();
+            const Walkable::Seen seen = w.checkBoth(p - dir * 10.0, dir, 20.0);
+            EXPECT_GT(seen.trilinear, 0) << "the ray must cut the reach near corner " << s;
+        }
+    }
+}
+
+TEST(SpanWalker, DiagonalRayThroughLeafCorners)
+{
+    // Along (1,1,1) through v the ray crosses leaf corners exactly: three-way DDA ties.
+    const Coord v(16, 16, 16);
+    const Walkable w(test::voxelBox(CoordBBox(v, v.offsetBy(1)), 1.0f));
+    for (const double s : {1.0, -1.0}) {
+        const Vec3d dir = Vec3d(s) / std::sqrt(3.0);
+        const Walkable::Seen seen = w.checkBoth(v.asVec3d() - dir * 30.0, dir, 60.0);
+        EXPECT_GT(seen.trilinear, 0);
+        EXPECT_GT(seen.nearest, 0);
+    }
+}
+
+TEST(SpanWalker, RayStartingInsideLeaf)
+{
+    const Walkable w(test::voxelBox(CoordBBox(Coord(3, -5, 7), Coord(21, 12, 18)), 0.5f));
+    const Vec3d inside(10.3, 2.2, 12.7);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    for (int n = 0; n < 12; ++n) {
+        const Vec3d dir = Vec3d(g(rng), g(rng), g(rng)).unit();
+        for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+            const RayCheck r = w.check(kind, inside, dir, 40.0);
+            ASSERT_FALSE(r.spans.empty());
+            EXPECT_EQ(r.spans.front().t0, 0.0) << name(kind) << ": the first span starts at the origin";
+        }
+    }
+}
+
+/// Two small boxes 200 voxels apart along x; the leaves between are absent.
+openvdb::FloatGrid::Ptr
+twoIslands()
+{
+    auto grid = test::voxelBox(CoordBBox(Coord(0), Coord(3)), 0.5f);
+    auto acc = grid->getAccessor();
+    for (auto it = CoordBBox(Coord(200, 0, 0), Coord(203, 3, 3)).begin(); it; ++it) acc.setValueOn(*it, 0.8f);
+    for (auto it = CoordBBox(Coord(200, 200, 0), Coord(203, 203, 3)).begin(); it; ++it) acc.setValueOn(*it, 0.3f);
+    return grid;
+}
+
+TEST(SpanWalker, TwoIslandsFarApartGiveTwoSpans)
+{
+    const Walkable w(twoIslands());
+    const Vec3d origin(-20.0, 1.5, 1.5);
+    const double tMax = 250.0;
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        const RayCheck r = w.check(kind, origin, Vec3d(1, 0, 0), tMax);
+        EXPECT_EQ(r.spans.size(), 2u) << name(kind);
+        EXPECT_GT(r.valueSamples, 0);
+        EXPECT_FALSE(r.covers(120.0)) << name(kind) << ": the gap between the islands is skipped";
+        // Each island costs at most two leaves along the ray, each span two paddings.
+        EXPECT_LE(r.spanLength(), 2 * (2 * kLeafSide + 2 * SpanWalker::kSpanPaddingVoxels)) << name(kind);
+    }
+}
+
+TEST(SpanWalker, ReversedRayGivesMirroredSpans)
+{
+    const Walkable w(twoIslands());
+    const double tMax = 250.0;
+    const Vec3d forwardOrigin(-20.0, 1.5, 1.5), dir(1, 0, 0);
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        const RayCheck forward = w.check(kind, forwardOrigin, dir, tMax);
+        const RayCheck reversed = w.check(kind, forwardOrigin + dir * tMax, -dir, tMax);
+        EXPECT_GT(reversed.valueSamples, 0);
+        ASSERT_EQ(reversed.spans.size(), forward.spans.size()) << name(kind);
+        // Leaf boxes do not depend on the direction: the spans mirror within their padding.
+        const double slack = 4.0 * SpanWalker::kSpanPaddingVoxels;
+        for (std::size_t k = 0; k < forward.spans.size(); ++k) {
+            const Span& f = forward.spans[k];
+            const Span& b = reversed.spans[forward.spans.size() - 1 - k];
+            EXPECT_NEAR(b.t0, tMax - f.t1, slack) << name(kind) << " span " << k;
+            EXPECT_NEAR(b.t1, tMax - f.t0, slack) << name(kind) << " span " << k;
+        }
+    }
+}
+
+TEST(SpanWalker, RayInsideBBoxMissingAllLeavesHasNoSpans)
+{
+    const Walkable w(twoIslands());
+    // Between the islands, inside the box the intersector clips to: no leaf, no span.
+    const Vec3d origins[] = {Vec3d(-20.0, 100.0, 1.5), Vec3d(100.0, -20.0, 1.5), Vec3d(-20.0, 20.0, 1.5)};
+    const Vec3d dirs[] = {Vec3d(1, 0, 0), Vec3d(0, 1, 0), Vec3d(1, 0.3, 0).unit()};
+    for (int n = 0; n < 3; ++n) {
+        for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+            const RayCheck r = w.check(kind, origins[n], dirs[n], 250.0);
+            EXPECT_TRUE(r.spans.empty()) << name(kind) << " ray " << n << ":" << describe(r.spans);
+        }
+    }
+}
+
+TEST(SpanWalker, Level1TileWalkedAsOneSpan)
+{
+    const Walkable w(test::tileBox(CoordBBox(Coord(0), Coord(127)), 0.25f));
+    ASSERT_EQ(w.grid().tree().leafCount(), 0u);
+    auto tile = w.grid().tree().cbeginValueOn();
+    ASSERT_TRUE(tile && tile.isTileValue());
+    ASSERT_EQ(tile.getVoxelCount(), openvdb::Index64(128) * 128 * 128) << "one 128^3 tile";
+
+    const Walkable::Seen centre = checkAxisRays(w, Vec3d(64.0), 64.0, 128.0);
+    EXPECT_GT(centre.trilinear, 0);
+    EXPECT_GT(centre.nearest, 0);
+    for (const double face : {-1.0, above(-1.0), -0.5, 0.0, 127.5, below(128.0), 128.0}) {
+        checkAxisRays(w, Vec3d(face, 64.0, face), 64.0, 128.0);
+    }
+    // Straight through the middle: leaves of the apron and the tile make one run.
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        const RayCheck r = w.check(kind, Vec3d(-20.0, 64.0, 64.0), Vec3d(1, 0, 0), 170.0);
+        EXPECT_EQ(r.spans.size(), 1u) << name(kind) << ":" << describe(r.spans);
+    }
+    const Vec3d diag = Vec3d(1.0, 1.0, 1.0).unit();
+    w.checkBoth(Vec3d(-10.0), diag, 240.0);
+    w.checkBoth(Vec3d(-10.0, 130.0, -10.0), Vec3d(1.0, -1.0, 1.0).unit(), 240.0);
+}
+
+TEST(SpanWalker, NonBackgroundInactiveValuesAreCovered)
+{
+    auto grid = test::voxelBox(CoordBBox(Coord(0), Coord(1)), 0.5f);
+    grid->tree().setValueOff(Coord(40, 1, 1), 0.7f);
+    grid->tree().fill(CoordBBox(Coord(80, 0, 0), Coord(87, 7, 7)), 0.2f, /*active=*/false);
+    const Walkable w(grid);
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        const RayCheck r = w.check(kind, Vec3d(-10.0, 1.0, 1.0), Vec3d(1, 0, 0), 110.0);
+        EXPECT_EQ(r.spans.size(), 3u) << name(kind) << ":" << describe(r.spans);
+        EXPECT_GT(r.valueSamples, 0);
+    }
+}
+
+TEST(SpanWalker, SpansClippedToTMax)
+{
+    const Walkable w(test::voxelBox(CoordBBox(Coord(0), Coord(15)), 0.5f));
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        // Ends in the middle of the box: the last span ends at tMax.
+        const RayCheck r = w.check(kind, Vec3d(-10.0, 4.0, 4.0), Vec3d(1, 0, 0), 17.25);
+        ASSERT_FALSE(r.spans.empty());
+        EXPECT_EQ(r.spans.back().t1, 17.25) << name(kind);
+        for (const double tMax : {0.0, -1.0}) {
+            SpanWalker walker(w.topology(kind));
+            walker.start(Vec3d(4.0), Vec3d(1, 0, 0), tMax);
+            EXPECT_FALSE(walker.next().has_value()) << name(kind) << ": tMax " << tMax << " has no spans";
+        }
+    }
+}
+
+TEST(SpanWalker, RandomRaysThroughIslandsWithNonUnitDirections)
+{
+    // The renderer's index directions have length 1/voxelSize: times scale with it.
+    const Walkable w(test::sparseIslands(7, 12, 120));
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int trilinearSeen = 0, nearestSeen = 0;
+    for (int n = 0; n < 60; ++n) {
+        const Vec3d target(120.0 * u(rng), 120.0 * u(rng), 120.0 * u(rng));
+        const Vec3d dir = Vec3d(g(rng), g(rng), g(rng)).unit() * (0.5 + 2.5 * u(rng));
+        const double reach = 120.0 / dir.length();  // time to cross the extent
+        const Walkable::Seen seen = w.checkBoth(target - dir * reach, dir, 2.0 * reach);
+        trilinearSeen += seen.trilinear;
+        nearestSeen += seen.nearest;
+    }
+    EXPECT_GT(trilinearSeen, 0);
+    EXPECT_GT(nearestSeen, 0);
+}
+
+} // namespace
+} // namespace zeta
