@@ -3,6 +3,7 @@
 
 #include "core/convention.h"
 #include "support/test_volumes.h"
+#include "support/ulp.h"
 #include "vdb/dense_grid.h"
 #include "vdb/samplers.h"
 
@@ -19,21 +20,8 @@ namespace {
 using openvdb::Coord;
 using openvdb::Vec3d;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// The largest double below @a x: the last point before a boundary at x.
-double
-below(double x)
-{
-    return std::nextafter(x, -kInf);
-}
-
-/// The smallest double above @a x.
-double
-above(double x)
-{
-    return std::nextafter(x, kInf);
-}
+using test::above;
+using test::below;
 
 /// A distance below a half-integer face far above rounding at these magnitudes.
 constexpr double kBelowFace = 1e-9;

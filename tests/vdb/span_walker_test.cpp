@@ -3,6 +3,7 @@
 /// Each test pins one edge case of the walk (signed zeros, grazing faces, tile aprons, ...).
 
 #include "support/test_volumes.h"
+#include "support/ulp.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
 #include "vdb/span_walker.h"
@@ -22,7 +23,6 @@ using openvdb::Coord;
 using openvdb::CoordBBox;
 using openvdb::Vec3d;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Voxels along a leaf node's edge.
 constexpr double kLeafSide = 8.0;
@@ -30,17 +30,8 @@ constexpr double kLeafSide = 8.0;
 /// Evenly spaced sample times per ray, on top of the exact boundary crossings.
 constexpr int kSamplesPerRay = 10000;
 
-double
-below(double x)
-{
-    return std::nextafter(x, -kInf);
-}
-
-double
-above(double x)
-{
-    return std::nextafter(x, kInf);
-}
+using test::above;
+using test::below;
 
 const char*
 name(SamplerKind kind)
