@@ -9,7 +9,8 @@ add_library(zeta_lib
   vdb/dense_grid.cpp
   integrate/optical_table.cpp
   render/camera.cpp
-  render/image_writers.cpp
+  render/image_io.cpp
+  render/image_difference.cpp
   render/atomic_file.cpp
   render/renderer.cpp
 )
@@ -24,6 +25,7 @@ add_executable(zeta
   cli/option_parsing.cpp
   cli/render_command.cpp
   cli/info_command.cpp
+  cli/diff_command.cpp
   cli/progress_bar.cpp
 )
 target_compile_options(zeta PRIVATE -Wall -Wextra)

@@ -3,7 +3,6 @@ include(GoogleTest)
 # Library tests: in-memory volumes, the renderer called directly.
 add_executable(zeta_tests
   support/test_volumes.cpp
-  support/image_compare.cpp
   core/convention_test.cpp
   vdb/span_walker_test.cpp
   vdb/density_volume_test.cpp
@@ -24,7 +23,6 @@ gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # CLI tests: the real executable, run as a user would, on files written by the test.
 add_executable(zeta_cli_tests
   support/test_volumes.cpp
-  support/image_compare.cpp
   cli/cli_test.cpp
 )
 target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,7 +2,7 @@
 /// @brief The zeta command line: parse, run one subcommand, map errors to exit codes.
 ///
 /// Exit codes: 0 success, 2 bad input (one line on stderr, nothing written),
-/// 1 anything unexpected (also one line).
+/// 1 anything unexpected (also one line), or images beyond `zeta diff --tolerance`.
 
 #include "cli/commands.h"
 #include "core/error.h"
@@ -18,6 +18,8 @@ main(int argc, char** argv)
     app.set_version_flag("--version", "zeta 0.1.0");
     const auto render = zeta::cli::addRenderCommand(app);
     const auto info = zeta::cli::addInfoCommand(app);
+    int exitCode = 0;
+    const auto diff = zeta::cli::addDiffCommand(app, exitCode);
 
     try {
         app.parse(argc, argv);
@@ -35,7 +37,8 @@ main(int argc, char** argv)
     try {
         if (app.got_subcommand("render")) render();
         else if (app.got_subcommand("info")) info();
-        return 0;
+        else if (app.got_subcommand("diff")) diff();
+        return exitCode;
     } catch (const zeta::InputError& e) {
         std::cerr << "zeta: error: " << e.what() << "\n";
         return 2;

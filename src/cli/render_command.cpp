@@ -3,7 +3,7 @@
 #include "cli/progress_bar.h"
 #include "core/error.h"
 #include "render/atomic_file.h"
-#include "render/image_writers.h"
+#include "render/image_io.h"
 #include "render/renderer.h"
 #include "vdb/density_volume.h"
 

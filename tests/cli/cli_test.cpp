@@ -2,7 +2,8 @@
 /// @brief The real `zeta` executable run as a user would: every bad input must end in
 /// exit code 2, one line on stderr that names the problem, and no file written.
 
-#include "support/image_compare.h"
+#include "render/image_difference.h"
+#include "render/image_io.h"
 #include "support/test_volumes.h"
 
 #include <openvdb/openvdb.h>
@@ -817,6 +818,45 @@ TEST_F(Cli, ExrHeaderRecordsHowItWasMade)
     EXPECT_EQ(camera.rfind("perspective", 0), 0u) << camera;
     EXPECT_NE(camera.find("fov=30"), std::string::npos) << camera;
     EXPECT_EQ(tempFilesIn(outDir()), std::vector<std::string>{});
+}
+
+// ---------------------------------------------------------------------------------------
+// zeta diff: the command that shows sparse and dense agree
+
+TEST_F(Cli, DiffShowsSparseAndDenseAgree)
+{
+    skipWithoutSmoke();
+    for (const char* sampler : {"trilinear", "nearest"}) {
+        SCOPED_TRACE(sampler);
+        const std::string sparse = outDir() + "/sparse.exr", dense = outDir() + "/dense.exr";
+        expectSuccess(render(smokePath(), {"--sampler", sampler}, sparse));
+        expectSuccess(render(smokePath(), {"--sampler", sampler, "--dense"}, dense));
+        const RunResult r = runZeta({"diff", sparse, dense, "--tolerance", "1e-6"});
+        expectSuccess(r);
+        EXPECT_NE(r.out.find("within tolerance"), std::string::npos) << r;
+    }
+}
+
+TEST_F(Cli, DiffExitsOneBeyondTolerance)
+{
+    skipWithoutSmoke();
+    const std::string a = outDir() + "/a.exr", b = outDir() + "/b.exr";
+    expectSuccess(render(smokePath(), {}, a));
+    expectSuccess(render(smokePath(), {"--sampler", "nearest"}, b));
+    const RunResult r = runZeta({"diff", a, b, "--tolerance", "1e-6"});
+    EXPECT_EQ(r.exitCode, 1) << r;
+    EXPECT_NE(r.out.find("exceeds tolerance"), std::string::npos) << r;
+}
+
+TEST_F(Cli, DiffRefusesMissingAndMismatchedImages)
+{
+    const std::string in = boxInput();
+    const std::string small = outDir() + "/small.exr", large = outDir() + "/large.exr";
+    expectSuccess(render(in, {}, small));
+    expectSuccess(render(in, {"--res", "40x30"}, large));
+    expectRefusal(runZeta({"diff", small, outDir() + "/none.exr"}), "none.exr: cannot read EXR");
+    expectRefusal(runZeta({"diff", small, large}), "is 32x24");
+    expectRefusal(runZeta({"diff", small, small, "--tolerance", "-1"}), "--tolerance -1");
 }
 
 } // namespace

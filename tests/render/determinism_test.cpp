@@ -1,6 +1,7 @@
 /// Renders are bit-identical for any thread count: each pixel is integrated on its own.
 
-#include "support/image_compare.h"
+#include "render/image_difference.h"
+#include "render/image_io.h"
 #include "support/test_volumes.h"
 
 #include <gtest/gtest.h>
@@ -37,7 +38,7 @@ expectSameForAnyThreadCount(const DensityVolume& volume, RenderSettings s, const
             s.threads = kThreadCounts[0];
             const RenderResult reference = render(volume, s);
             // Not vacuous: the volume shows, so there is something to differ.
-            ASSERT_GT(test::channelMean(reference.image, 3), 1e-3) << name << " renders empty";
+            ASSERT_GT(channelMean(reference.image, 3), 1e-3) << name << " renders empty";
             ASSERT_GT(reference.stats.samples, 0u) << name;
             if (someTerminate) {
                 ASSERT_GT(reference.stats.terminated, 0u) << name;
@@ -51,7 +52,7 @@ expectSameForAnyThreadCount(const DensityVolume& volume, RenderSettings s, const
                 EXPECT_EQ(std::memcmp(r.image.rgba.data(), reference.image.rgba.data(),
                                       r.image.rgba.size() * sizeof(float)),
                           0)
-                    << at << ": " << test::compareImages(r.image, reference.image).describe();
+                    << at << ": " << compareImages(r.image, reference.image).describe();
                 EXPECT_EQ(r.stats.rays, reference.stats.rays) << at;
                 EXPECT_EQ(r.stats.raysHit, reference.stats.raysHit) << at;
                 EXPECT_EQ(r.stats.samples, reference.stats.samples) << at;

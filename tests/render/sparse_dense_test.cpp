@@ -1,6 +1,7 @@
 /// Sparse and dense paths integrate the same samples: images agree to 1e-6 per channel.
 
-#include "support/image_compare.h"
+#include "render/image_difference.h"
+#include "render/image_io.h"
 #include "support/test_volumes.h"
 
 #include <gtest/gtest.h>
@@ -22,11 +23,11 @@ expectSparseMatchesDense(const DensityVolume& volume, RenderSettings s, const st
         const RenderResult sparse = render(volume, s);
         s.dense = true;
         const RenderResult dense = render(volume, s);
-        const auto d = test::compareImages(sparse.image, dense.image);
+        const auto d = compareImages(sparse.image, dense.image);
         const char* name = sampler == SamplerKind::Nearest ? "nearest" : "trilinear";
         EXPECT_LE(d.maxAbs, kSparseDenseTolerance) << what << " (" << name << "): " << d.describe();
         // Not a vacuous comparison: the volume must show up in the image.
-        EXPECT_GT(test::channelMean(dense.image, 3), 1e-4) << what << " (" << name << ") renders empty";
+        EXPECT_GT(channelMean(dense.image, 3), 1e-4) << what << " (" << name << ") renders empty";
         EXPECT_LE(sparse.stats.samples, dense.stats.samples) << what;
     }
 }

@@ -2,7 +2,8 @@
 /// box and range), what is refused with which message, and how --grid selectors resolve.
 
 #include "core/error.h"
-#include "support/image_compare.h"
+#include "render/image_difference.h"
+#include "render/image_io.h"
 #include "support/test_volumes.h"
 #include "vdb/grid_catalog.h"
 
@@ -132,10 +133,10 @@ TEST(DensityVolume, HalfStoredGridRendersLikeFloatToHalfPrecision)
         s.sampler = sampler;
         const RenderResult a = render(test::volumeOf(grid), s);
         const RenderResult b = render(loaded, s);
-        const auto d = test::compareImages(a.image, b.image);
+        const auto d = compareImages(a.image, b.image);
         EXPECT_LE(d.maxAbs, kHalfUnitRoundoff) << d.describe();
         EXPECT_GT(d.maxAbs, 0.0) << "half storage must show at all";
-        EXPECT_GT(test::channelMean(a.image, 3), 1e-3) << "the volume must be visible";
+        EXPECT_GT(channelMean(a.image, 3), 1e-3) << "the volume must be visible";
     }
 }
 
@@ -338,7 +339,7 @@ TEST(DensityVolume, UsdLikeNonUniformTransformRenders)
         s.sampler = sampler;
         const RenderResult r = render(v, s);
         EXPECT_GT(r.stats.raysHit, 0u);
-        EXPECT_GT(test::channelMean(r.image, 3), 1e-3) << "the volume must be visible";
+        EXPECT_GT(channelMean(r.image, 3), 1e-3) << "the volume must be visible";
     }
 }
 
@@ -361,7 +362,7 @@ TEST(DensityVolume, RealUsdDensityHeatFileRenders)
     RenderSettings s = test::smallSettings(48, 36);
     s.extinction = 2.0 / v.minVoxelSize();
     const RenderResult r = render(v, s);
-    EXPECT_GT(test::channelMean(r.image, 3), 1e-3) << "the volume must be visible";
+    EXPECT_GT(channelMean(r.image, 3), 1e-3) << "the volume must be visible";
 
     const DensityVolume heat = DensityVolume::load(path, "heat", BadVoxelPolicy::Refuse);
     EXPECT_EQ(heat.gridName(), "heat");

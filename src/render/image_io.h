@@ -1,6 +1,6 @@
 #pragma once
-/// @file image_writers.h
-/// @brief OpenEXR and PNG output, each written atomically.
+/// @file image_io.h
+/// @brief OpenEXR and PNG output, each written atomically, and reading OpenEXR back.
 
 #include "render/image.h"
 
@@ -15,6 +15,10 @@ void writeExr(const Image& image, const std::string& path);
 /// @brief 8-bit sRGB preview (RGB, clamped to [0, 1] before encoding).
 /// @throw InputError naming the file if it cannot be written.
 void writePng(const Image& image, const std::string& path);
+
+/// @brief Read an RGBA OpenEXR (missing channels read as 0) with its string attributes.
+/// @throw InputError naming the file if it cannot be read.
+Image readExr(const std::string& path);
 
 /// The sRGB transfer function of a linear value, clamped to [0, 1].
 double linearToSrgb(double linear);

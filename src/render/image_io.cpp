@@ -1,4 +1,4 @@
-#include "render/image_writers.h"
+#include "render/image_io.h"
 
 #include "core/error.h"
 #include "render/atomic_file.h"
@@ -6,6 +6,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <png.h>
@@ -39,6 +40,32 @@ writeExr(const Image& image, const std::string& path)
             throw InputError(path + ": cannot write EXR (" + e.what() + ")");
         }
     });
+}
+
+Image
+readExr(const std::string& path)
+{
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i dw = file.header().dataWindow();
+        Image image(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
+        Imf::FrameBuffer fb;
+        const std::size_t px = 4 * sizeof(float), row = px * image.width;
+        // Slices are addressed from the data window's origin, which need not be (0, 0).
+        char* base = reinterpret_cast<char*>(image.rgba.data()) - dw.min.x * px - dw.min.y * row;
+        const char* names[4] = {"R", "G", "B", "A"};
+        for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        for (auto it = file.header().begin(); it != file.header().end(); ++it) {
+            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
+                image.metadata.emplace_back(it.name(), s->value());
+            }
+        }
+        return image;
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot read EXR (" + e.what() + ")");
+    }
 }
 
 double
