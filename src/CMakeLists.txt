@@ -13,6 +13,7 @@ add_library(zeta_lib
   render/image_difference.cpp
   render/atomic_file.cpp
   render/renderer.cpp
+  render/reference.cpp
 )
 target_include_directories(zeta_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(zeta_lib PRIVATE -Wall -Wextra)

@@ -54,6 +54,16 @@ parseInt(const std::string& option, const std::string& text, int lo, int hi)
     return int(v);
 }
 
+std::uint64_t
+parseUint64(const std::string& option, const std::string& text)
+{
+    std::uint64_t v = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (text.empty() || ec != std::errc() || ptr != end) bad(option, text, "a non-negative integer");
+    return v;
+}
+
 openvdb::Vec3d
 parseVec3(const std::string& option, const std::string& text)
 {

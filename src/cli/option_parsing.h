@@ -4,6 +4,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -13,6 +14,8 @@ namespace zeta::cli {
 double parseNumber(const std::string& option, const std::string& text);
 /// @brief An int within [lo, hi].
 int parseInt(const std::string& option, const std::string& text, int lo, int hi);
+/// @brief A non-negative 64-bit integer (seeds).
+std::uint64_t parseUint64(const std::string& option, const std::string& text);
 /// @brief "X,Y,Z": three finite numbers.
 openvdb::Vec3d parseVec3(const std::string& option, const std::string& text);
 /// @brief "WxH" with both sides positive.

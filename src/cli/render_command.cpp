@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "render/atomic_file.h"
 #include "render/image_io.h"
+#include "render/reference.h"
 #include "render/renderer.h"
 #include "vdb/density_volume.h"
 
@@ -21,9 +22,9 @@ namespace {
 struct RenderArgs {
     std::string input, output, png, grid;
     std::string sampler = "trilinear", quadrature = "riemann", zeta = "table";
-    std::string tableSize, step, extinction, emission, background, minTransmittance;
+    std::string tableSize, step, offset, seed, extinction, emission, background, minTransmittance;
     std::string eye, lookat, up, fov, ortho, res, threads;
-    bool dense = false, stats = false, sanitize = false, fromLevelSet = false;
+    bool dense = false, stats = false, sanitize = false, fromLevelSet = false, jitter = false, reference = false;
 };
 
 bool
@@ -37,10 +38,16 @@ toSettings(const RenderArgs& a)
 {
     RenderSettings s;
     s.sampler = a.sampler == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
-    s.quadrature = a.quadrature == "max" ? Quadrature::Max : Quadrature::Riemann;
+    s.quadrature = a.quadrature == "max"      ? Quadrature::Max
+                   : a.quadrature == "exact"  ? Quadrature::Exact
+                   : a.quadrature == "linear" ? Quadrature::Linear
+                                              : Quadrature::Riemann;
     s.zeta = a.zeta == "exact" ? ZetaMode::Exact : ZetaMode::Table;
     if (!a.tableSize.empty()) s.tableSize = parseInt("--table-size", a.tableSize, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (!a.step.empty()) s.stepVoxels = parseNumber("--step", a.step);
+    if (!a.offset.empty()) s.offset = parseNumber("--offset", a.offset);
+    if (!a.seed.empty()) s.seed = parseUint64("--seed", a.seed);
+    s.jitter = a.jitter;
     if (!a.extinction.empty()) s.extinction = parseNumber("--extinction", a.extinction);
     if (!a.emission.empty()) s.emission = parseVec3("--emission", a.emission);
     if (!a.background.empty()) s.background = parseVec3("--background", a.background);
@@ -114,7 +121,17 @@ run(const RenderArgs& a)
     RenderResult result;
     {
         auto bar = std::make_shared<ProgressBar>();
-        result = render(volume, settings, [bar](double f) { bar->update(f); });
+        const ProgressCallback progress = [bar](double f) { bar->update(f); };
+        if (a.reference) {
+            ReferenceResult ref = renderReference(volume, settings, progress);
+            if (!ref.converged) {
+                std::cerr << "zeta: warning: the reference did not converge: halving the step to " << ref.stepVoxels
+                          << " voxels still changed a pixel by " << ref.lastChange << "\n";
+            }
+            result = std::move(ref.render);
+        } else {
+            result = render(volume, settings, progress);
+        }
     }
     if (!exr.empty()) writeExr(result.image, exr);
     if (!png.empty()) writePng(result.image, png);
@@ -140,8 +157,16 @@ addRenderCommand(CLI::App& app)
     cmd->add_option("--grid", args->grid, "Grid to render: NAME or NAME[K] (default: 'density', else the first scalar grid)");
     cmd->add_option("--sampler", args->sampler, "Reconstruction: trilinear or nearest (default trilinear)")
         ->check(CLI::IsMember({"trilinear", "nearest"}));
-    cmd->add_option("--quadrature", args->quadrature, "Source term: riemann, g=L(1-zeta), or max, g=L*tau*dt (default riemann)")
-        ->check(CLI::IsMember({"riemann", "max"}));
+    cmd->add_option("--quadrature", args->quadrature,
+                    "Rule: riemann, g=L(1-zeta) (default); max, g=L*tau*dt; exact, cell by cell (nearest); "
+                    "linear, tau linear between samples")
+        ->check(CLI::IsMember({"riemann", "max", "exact", "linear"}));
+    cmd->add_option("--offset", args->offset, "Where the sample sits in each step, in [0,1) (default 0.5: midpoint)");
+    cmd->add_flag("--jitter", args->jitter, "Draw the offset per pixel from a seeded hash (turns banding into noise)");
+    cmd->add_option("--seed", args->seed, "Seed of --jitter (default 0)");
+    cmd->add_flag("--reference", args->reference,
+                  "Render the converged reference instead (double, exact exp, no cut-off; exact rule for nearest, "
+                  "linear rule halving the step until no pixel changes by more than 1e-7 for trilinear)");
     cmd->add_option("--zeta", args->zeta, "Per-step opacity: table (precomputed) or exact (expm1 per sample)")
         ->check(CLI::IsMember({"table", "exact"}));
     cmd->add_option("--table-size", args->tableSize, "Intervals of the opacity table (default 4096)");

@@ -2,12 +2,13 @@
 /// @file ray_march.h
 /// @brief The hot loop: front-to-back integration of one ray over the samples of its lattice.
 ///
-/// Samples sit at the midpoints of one lattice per ray, t_k = (k + 1/2) * dt, with t = 0 where
-/// the ray enters the volume's support box (or at the eye, if it starts inside). Only the last
-/// step, from K*dt to the box exit, is shorter; it is sampled at its own midpoint with an
-/// exact zeta for its real length. The sparse path evaluates the samples that fall in spans
-/// and integrates the runs between spans, which see only the background value, in closed
-/// form; the dense path evaluates every sample. Skipping never moves a sample.
+/// Samples sit on one lattice per ray, t_k = (k + offset) * dt (offset 1/2: step midpoints),
+/// with t = 0 where the ray enters the volume's support box (or at the eye, if it starts
+/// inside). Only the last step, from K*dt to the box exit, is shorter; it is sampled at the
+/// same offset within it, with an exact zeta for its real length. The sparse path evaluates
+/// the samples that fall in spans and integrates the runs between spans, which see only the
+/// background value, in closed form; the dense path evaluates every sample. Skipping never
+/// moves a sample.
 
 #include "core/span.h"
 #include "integrate/quadrature.h"
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 namespace zeta {
 
@@ -27,9 +29,19 @@ struct RayLattice {
     openvdb::Vec3d dir;    ///< index-space image of the unit world direction (voxels per world unit)
     double length = 0.0;   ///< world length of the ray inside the box
     double dt = 0.0;       ///< world step
+    double offset = 0.5;   ///< where in each step its sample sits, in [0, 1)
 
     std::int64_t fullSteps() const { return std::int64_t(std::floor(length / dt)); }
     openvdb::Vec3d at(double t) const { return entry + dir * t; }
+    /// Time of lattice sample k.
+    double sampleTime(std::int64_t k) const { return (double(k) + offset) * dt; }
+    /// Lattice indices k, clamped to [lo, hi], with t0 <= sampleTime(k) < t1.
+    std::pair<std::int64_t, std::int64_t> samplesIn(const Span& s, std::int64_t lo, std::int64_t hi) const
+    {
+        const auto k0 = std::clamp<std::int64_t>(std::int64_t(std::ceil(s.t0 / dt - offset)), lo, hi);
+        const auto k1 = std::clamp<std::int64_t>(std::int64_t(std::ceil(s.t1 / dt - offset)), k0, hi);
+        return {k0, k1};
+    }
 };
 
 /// @brief The emission-absorption medium: sigma_t = sigmaPerValue * value, constant source Le.
@@ -127,7 +139,7 @@ marchRay(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT&
     const double xBackground = sigmaDt * m.backgroundValue;
     const std::int64_t K = ray.fullSteps();
     const double tailLength = ray.length - double(K) * dt;
-    const double tTail = double(K) * dt + 0.5 * tailLength;
+    const double tTail = double(K) * dt + ray.offset * tailLength;
     bool tailInSpan = false;
     std::int64_t next = 0;  // first lattice index not yet integrated
 
@@ -135,15 +147,13 @@ marchRay(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT&
         ++r.spans;
         r.spanLength += std::min(span->t1, ray.length) - std::max(span->t0, 0.0);
         tailInSpan = tailInSpan || (span->t0 <= tTail && tTail < span->t1);
-        // Lattice indices k with t0 <= (k + 1/2) dt < t1.
-        const auto k0 = std::clamp<std::int64_t>(std::int64_t(std::ceil(span->t0 / dt - 0.5)), next, K);
-        const auto k1 = std::clamp<std::int64_t>(std::int64_t(std::ceil(span->t1 / dt - 0.5)), k0, K);
+        const auto [k0, k1] = ray.samplesIn(*span, next, K);
         if (detail::addHomogeneousRun<RuleT>(r, k0 - next, xBackground, zeta, m)) {
             r.terminated = true;
             return r;
         }
         for (std::int64_t k = k0; k < k1; ++k) {
-            const double x = sigmaDt * density(ray.at((double(k) + 0.5) * dt));
+            const double x = sigmaDt * density(ray.at(ray.sampleTime(k)));
             const double omz = zeta.oneMinusZeta(x);
             r.addStep<RuleT>(x, omz, zeta.zeta(x, omz), m.Le);
             if (r.T < m.minTransmittance) {

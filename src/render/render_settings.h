@@ -8,6 +8,8 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
+
 namespace zeta {
 
 struct RenderSettings {
@@ -18,6 +20,9 @@ struct RenderSettings {
     ZetaMode zeta = ZetaMode::Table;
     int tableSize = 4096;              ///< intervals of the 1 - zeta table
     double stepVoxels = 0.5;           ///< step, in units of the grid's shortest voxel edge
+    double offset = 0.5;               ///< where in each step the sample sits, in [0, 1)
+    bool jitter = false;               ///< draw the offset per pixel from a seeded hash
+    std::uint64_t seed = 0;            ///< seed of the jitter hash
     double extinction = 1.0;           ///< sigma_t per unit density, per world unit
     openvdb::Vec3d emission{1.0};      ///< constant source L (RGB)
     openvdb::Vec3d background{0.0};    ///< I0 behind the volume (RGB)

@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 #include "integrate/optical_table.h"
+#include "integrate/cell_march.h"
+#include "integrate/linear_march.h"
 #include "integrate/ray_march.h"
 #include "vdb/dense_grid.h"
 #include "vdb/samplers.h"
@@ -75,6 +77,56 @@ struct Frame {
     EmissionAbsorption medium;
     openvdb::Vec3d I0;
     int width, height;
+    double offset;       // lattice offset within a step, when not jittered
+    bool jitter;         // draw the offset per pixel instead
+    std::uint64_t seed;  // of the jitter
+};
+
+/// splitmix64's finalizer: a well-mixed 64-bit hash of a 64-bit key.
+std::uint64_t
+mix64(std::uint64_t z)
+{
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+/// The jittered lattice offset of pixel (i, j), uniform in [0, 1): a pure function of the
+/// seed and the pixel, so images stay bit-identical for any thread count.
+double
+jitterOffset(std::uint64_t seed, int i, int j)
+{
+    const std::uint64_t key = (std::uint64_t(std::uint32_t(j)) << 32) | std::uint32_t(i);
+    return double(mix64(mix64(seed) ^ key) >> 11) * 0x1.0p-53;
+}
+
+/// The rules as kernels with one signature, chosen once per render.
+template <typename RuleT>
+struct PointKernel {
+    template <typename ZetaT, typename SpansT, typename DensityF>
+    static RayResult trace(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT& zeta,
+                           const EmissionAbsorption& m)
+    {
+        return marchRay<RuleT>(ray, spans, density, zeta, m);
+    }
+};
+
+struct LinearKernel {
+    template <typename ZetaT, typename SpansT, typename DensityF>
+    static RayResult trace(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT& zeta,
+                           const EmissionAbsorption& m)
+    {
+        return marchRayLinear(ray, spans, density, zeta, m);
+    }
+};
+
+struct CellKernel {
+    template <typename ZetaT, typename SpansT, typename DensityF>
+    static RayResult trace(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT& /*zeta*/,
+                           const EmissionAbsorption& m)
+    {
+        return marchRayCells(ray, spans, density, m);
+    }
 };
 
 /// @brief Integrate every pixel of the frame; Worker is copied once per thread and
@@ -107,7 +159,8 @@ integrateImage(const Frame& f, const WorkerT& prototype, Image& image, const Pro
                         px[0] = float(f.I0[0]), px[1] = float(f.I0[1]), px[2] = float(f.I0[2]), px[3] = 0.0f;
                         continue;
                     }
-                    RayLattice ray{o + d * t0, d, t1 - t0, f.dt};
+                    const double offset = f.jitter ? jitterOffset(f.seed, i, j) : f.offset;
+                    RayLattice ray{o + d * t0, d, t1 - t0, f.dt, offset};
                     const RayResult r = worker.trace(ray);
                     ++s.raysHit;
                     s.samples += r.samples;
@@ -130,7 +183,7 @@ integrateImage(const Frame& f, const WorkerT& prototype, Image& image, const Pro
 }
 
 /// Sparse path: spans from the leaf-level walk, samples through the tree.
-template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+template <typename KernelT, typename ZetaT, template <typename> class SamplerT>
 struct SparseWorker {
     SpanWalker walker;
     SamplerT<TreeVoxels> density;
@@ -140,12 +193,12 @@ struct SparseWorker {
     RayResult trace(const RayLattice& ray)
     {
         walker.start(ray.entry, ray.dir, ray.length);
-        return marchRay<RuleT>(ray, walker, density, zeta, medium);
+        return KernelT::trace(ray, walker, density, zeta, medium);
     }
 };
 
 /// Dense path: every lattice sample, through the dense copy.
-template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+template <typename KernelT, typename ZetaT, template <typename> class SamplerT>
 struct DenseWorker {
     SamplerT<DenseVoxels> density;
     ZetaT zeta;
@@ -153,11 +206,11 @@ struct DenseWorker {
 
     RayResult trace(const RayLattice& ray)
     {
-        return marchRay<RuleT>(ray, WholeRay(ray.length), density, zeta, medium);
+        return KernelT::trace(ray, WholeRay(ray.length), density, zeta, medium);
     }
 };
 
-template <typename RuleT, typename ZetaT, template <typename> class SamplerT>
+template <typename KernelT, typename ZetaT, template <typename> class SamplerT>
 RenderStats
 renderWith(const DensityVolume& volume, const RenderSettings& s, const Frame& f, const ZetaT& zeta, Image& image,
            const ProgressCallback& progress, double& setupSeconds)
@@ -169,40 +222,40 @@ renderWith(const DensityVolume& volume, const RenderSettings& s, const Frame& f,
         box.expand(filterRadius(s.sampler) + 1);
         const DenseGrid dense(volume.grid(), box);
         setupSeconds = secondsSince(t0);
-        const DenseWorker<RuleT, ZetaT, SamplerT> worker{SamplerT<DenseVoxels>(DenseVoxels(dense)), zeta, f.medium};
+        const DenseWorker<KernelT, ZetaT, SamplerT> worker{SamplerT<DenseVoxels>(DenseVoxels(dense)), zeta, f.medium};
         return integrateImage(f, worker, image, progress);
     }
     const SpanTopology topology(volume.grid(), s.sampler);
     setupSeconds = secondsSince(t0);
-    const SparseWorker<RuleT, ZetaT, SamplerT> worker{SpanWalker(topology),
+    const SparseWorker<KernelT, ZetaT, SamplerT> worker{SpanWalker(topology),
                                                       SamplerT<TreeVoxels>(TreeVoxels(volume.grid().tree())),
                                                       zeta, f.medium};
     return integrateImage(f, worker, image, progress);
 }
 
-template <typename RuleT, typename ZetaT>
+template <typename KernelT, typename ZetaT>
 RenderStats
 dispatchSampler(const DensityVolume& volume, const RenderSettings& s, const Frame& f, const ZetaT& zeta,
                 Image& image, const ProgressCallback& progress, double& setupSeconds)
 {
     if (s.sampler == SamplerKind::Nearest) {
-        return renderWith<RuleT, ZetaT, NearestSampler>(volume, s, f, zeta, image, progress, setupSeconds);
+        return renderWith<KernelT, ZetaT, NearestSampler>(volume, s, f, zeta, image, progress, setupSeconds);
     }
-    return renderWith<RuleT, ZetaT, TrilinearSampler>(volume, s, f, zeta, image, progress, setupSeconds);
+    return renderWith<KernelT, ZetaT, TrilinearSampler>(volume, s, f, zeta, image, progress, setupSeconds);
 }
 
-template <typename RuleT>
+template <typename KernelT>
 RenderStats
 dispatchZeta(const DensityVolume& volume, const RenderSettings& s, const Frame& f, Image& image,
              const ProgressCallback& progress, double& setupSeconds)
 {
     if (s.zeta == ZetaMode::Exact) {
-        return dispatchSampler<RuleT>(volume, s, f, ExactZeta{}, image, progress, setupSeconds);
+        return dispatchSampler<KernelT>(volume, s, f, ExactZeta{}, image, progress, setupSeconds);
     }
     const auto t0 = Clock::now();
     const OpticalTable table(f.medium.sigmaPerValue * f.dt * std::max(0.0, double(volume.maxValue())), s.tableSize);
     const double tableSeconds = secondsSince(t0);
-    RenderStats stats = dispatchSampler<RuleT>(volume, s, f, TableZeta{&table}, image, progress, setupSeconds);
+    RenderStats stats = dispatchSampler<KernelT>(volume, s, f, TableZeta{&table}, image, progress, setupSeconds);
     setupSeconds += tableSeconds;
     return stats;
 }
@@ -245,6 +298,10 @@ validate(const RenderSettings& s)
     if (s.tableSize < 1 || s.tableSize > kMaxTableSize) {
         fail("--table-size " + str(s.tableSize) + ": must be 1 to " + str(kMaxTableSize));
     }
+    if (!(s.offset >= 0.0 && s.offset < 1.0)) fail("--offset " + str(s.offset) + ": must be in [0, 1)");
+    if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
+        fail("--quadrature exact integrates piecewise-constant voxels: it needs --sampler nearest");
+    }
     if (s.threads < 0 || s.threads > kMaxThreads) {
         fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
     }
@@ -273,7 +330,10 @@ render(const DensityVolume& volume, const RenderSettings& s, const ProgressCallb
             EmissionAbsorption{s.extinction, s.emission, volume.grid().background(), s.minTransmittance},
             s.background,
             s.width,
-            s.height};
+            s.height,
+            s.offset,
+            s.jitter,
+            s.seed};
     if (volume.valueVoxels().empty()) f.box = openvdb::BBoxd();  // nothing to hit
 
     const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
@@ -281,9 +341,22 @@ render(const DensityVolume& volume, const RenderSettings& s, const ProgressCallb
     const auto t0 = Clock::now();
     double setupSeconds = 0.0;
     arena.execute([&] {
-        result.stats = s.quadrature == Quadrature::Max
-                           ? dispatchZeta<MaxRule>(volume, s, f, result.image, progress, setupSeconds)
-                           : dispatchZeta<RiemannRule>(volume, s, f, result.image, progress, setupSeconds);
+        switch (s.quadrature) {
+        case Quadrature::Riemann:
+            result.stats = dispatchZeta<PointKernel<RiemannRule>>(volume, s, f, result.image, progress, setupSeconds);
+            break;
+        case Quadrature::Max:
+            result.stats = dispatchZeta<PointKernel<MaxRule>>(volume, s, f, result.image, progress, setupSeconds);
+            break;
+        case Quadrature::Linear:
+            result.stats = dispatchZeta<LinearKernel>(volume, s, f, result.image, progress, setupSeconds);
+            break;
+        case Quadrature::Exact:
+            // Step-free and exp per cell: no table to build, one sampler (validated nearest).
+            result.stats = renderWith<CellKernel, ExactZeta, NearestSampler>(volume, s, f, ExactZeta{}, result.image,
+                                                                           progress, setupSeconds);
+            break;
+        }
     });
     result.stats.setupSeconds = setupSeconds;
     result.stats.seconds = secondsSince(t0) - setupSeconds;
@@ -292,7 +365,8 @@ render(const DensityVolume& volume, const RenderSettings& s, const ProgressCallb
     auto& md = result.image.metadata;
     md = {{"zeta:grid", volume.label()},
           {"zeta:sampler", s.sampler == SamplerKind::Nearest ? "nearest" : "trilinear"},
-          {"zeta:quadrature", s.quadrature == Quadrature::Max ? "max" : "riemann"},
+          {"zeta:quadrature", quadratureName(s.quadrature)},
+          {"zeta:offset", s.jitter ? "jittered, seed " + str(s.seed) : str(s.offset)},
           {"zeta:zeta", s.zeta == ZetaMode::Exact ? "exact" : "table " + str(s.tableSize)},
           {"zeta:step", str(s.stepVoxels) + " voxels = " + str(f.dt) + " world units"},
           {"zeta:extinction", str(s.extinction)},
