@@ -8,6 +8,7 @@ add_executable(zeta_tests
   vdb/density_volume_test.cpp
   integrate/optical_table_test.cpp
   integrate/ray_march_test.cpp
+  integrate/convergence_order_test.cpp
   render/analytic_box_test.cpp
   render/sparse_dense_test.cpp
   render/determinism_test.cpp

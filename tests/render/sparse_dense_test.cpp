@@ -14,21 +14,39 @@ namespace {
 /// The agreement the project promises between the sparse and dense paths.
 constexpr double kSparseDenseTolerance = 1e-6;
 
+/// One rule-and-lattice variant the two paths must agree on.
+struct Variant {
+    const char* name;
+    Quadrature quadrature;
+    bool jitter;
+};
+
+const Variant kVariants[] = {
+    {"riemann", Quadrature::Riemann, false}, {"max", Quadrature::Max, false},
+    {"linear", Quadrature::Linear, false},   {"riemann jittered", Quadrature::Riemann, true},
+    {"exact", Quadrature::Exact, false},
+};
+
 void
 expectSparseMatchesDense(const DensityVolume& volume, RenderSettings s, const std::string& what)
 {
     for (const SamplerKind sampler : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
-        s.sampler = sampler;
-        s.dense = false;
-        const RenderResult sparse = render(volume, s);
-        s.dense = true;
-        const RenderResult dense = render(volume, s);
-        const auto d = compareImages(sparse.image, dense.image);
-        const char* name = sampler == SamplerKind::Nearest ? "nearest" : "trilinear";
-        EXPECT_LE(d.maxAbs, kSparseDenseTolerance) << what << " (" << name << "): " << d.describe();
-        // Not a vacuous comparison: the volume must show up in the image.
-        EXPECT_GT(channelMean(dense.image, 3), 1e-4) << what << " (" << name << ") renders empty";
-        EXPECT_LE(sparse.stats.samples, dense.stats.samples) << what;
+        for (const Variant& v : kVariants) {
+            if (v.quadrature == Quadrature::Exact && sampler != SamplerKind::Nearest) continue;
+            s.sampler = sampler;
+            s.quadrature = v.quadrature;
+            s.jitter = v.jitter;
+            s.dense = false;
+            const RenderResult sparse = render(volume, s);
+            s.dense = true;
+            const RenderResult dense = render(volume, s);
+            const auto d = compareImages(sparse.image, dense.image);
+            const std::string name = std::string(sampler == SamplerKind::Nearest ? "nearest " : "trilinear ") + v.name;
+            EXPECT_LE(d.maxAbs, kSparseDenseTolerance) << what << " (" << name << "): " << d.describe();
+            // Not a vacuous comparison: the volume must show up in the image.
+            EXPECT_GT(channelMean(dense.image, 3), 1e-4) << what << " (" << name << ") renders empty";
+            EXPECT_LE(sparse.stats.samples, dense.stats.samples) << what << " (" << name << ")";
+        }
     }
 }
 
