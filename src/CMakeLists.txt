@@ -14,6 +14,8 @@ add_library(zeta_lib
   render/atomic_file.cpp
   render/renderer.cpp
   render/reference.cpp
+  render/error_estimate.cpp
+  study/accuracy_study.cpp
 )
 target_include_directories(zeta_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(zeta_lib PRIVATE -Wall -Wextra)
@@ -24,11 +26,15 @@ set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta)
 add_executable(zeta
   cli/main.cpp
   cli/option_parsing.cpp
+  cli/scene_options.cpp
   cli/render_command.cpp
   cli/info_command.cpp
   cli/diff_command.cpp
+  cli/study_command.cpp
   cli/progress_bar.cpp
 )
 target_compile_options(zeta PRIVATE -Wall -Wextra)
 target_link_libraries(zeta PRIVATE zeta_lib CLI11::CLI11)
+# zeta study draws its plot with tools/plot_study.py from this source tree.
+target_compile_definitions(zeta PRIVATE ZETA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

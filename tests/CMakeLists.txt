@@ -10,9 +10,12 @@ add_executable(zeta_tests
   integrate/ray_march_test.cpp
   integrate/convergence_order_test.cpp
   render/analytic_box_test.cpp
+  render/error_estimate_test.cpp
+  render/hard_cases_test.cpp
   render/sparse_dense_test.cpp
   render/determinism_test.cpp
   render/camera_test.cpp
+  study/accuracy_study_test.cpp
 )
 target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_tests PRIVATE zeta_lib GTest::gtest_main)

@@ -10,6 +10,7 @@ packages=(
   googletest libgtest-dev
   libpng-dev libcli11-dev
   libopenvdb-tools
+  python3-matplotlib
 )
 
 missing=()

@@ -12,6 +12,8 @@ namespace zeta::cli {
 std::function<void()> addRenderCommand(CLI::App& app);
 /// Registers `zeta info`.
 std::function<void()> addInfoCommand(CLI::App& app);
+/// Registers `zeta study`: every rule, step and opacity mode timed against the reference.
+std::function<void()> addStudyCommand(CLI::App& app);
 /// Registers `zeta diff`; the action sets @a exitCode to 1 when the images differ too much.
 std::function<void()> addDiffCommand(CLI::App& app, int& exitCode);
 

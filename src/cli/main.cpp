@@ -18,6 +18,7 @@ main(int argc, char** argv)
     app.set_version_flag("--version", "zeta 0.1.0");
     const auto render = zeta::cli::addRenderCommand(app);
     const auto info = zeta::cli::addInfoCommand(app);
+    const auto study = zeta::cli::addStudyCommand(app);
     int exitCode = 0;
     const auto diff = zeta::cli::addDiffCommand(app, exitCode);
 
@@ -38,6 +39,7 @@ main(int argc, char** argv)
         if (app.got_subcommand("render")) render();
         else if (app.got_subcommand("info")) info();
         else if (app.got_subcommand("diff")) diff();
+        else if (app.got_subcommand("study")) study();
         return exitCode;
     } catch (const zeta::InputError& e) {
         std::cerr << "zeta: error: " << e.what() << "\n";

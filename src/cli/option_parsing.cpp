@@ -92,4 +92,20 @@ parseResolution(const std::string& option, const std::string& text)
     return {w, h};
 }
 
+std::vector<double>
+parseNumberList(const std::string& option, const std::string& text)
+{
+    std::vector<double> values;
+    for (const std::string& part : split(text, ',')) {
+        double v = 0.0;
+        const char* end = part.data() + part.size();
+        const auto [ptr, ec] = std::from_chars(part.data(), end, v);
+        if (part.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
+            bad(option, text, "finite numbers separated by commas, e.g. 1,0.5,0.25");
+        }
+        values.push_back(v);
+    }
+    return values;
+}
+
 } // namespace zeta::cli

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace zeta::cli {
 
@@ -20,5 +21,7 @@ std::uint64_t parseUint64(const std::string& option, const std::string& text);
 openvdb::Vec3d parseVec3(const std::string& option, const std::string& text);
 /// @brief "WxH" with both sides positive.
 std::pair<int, int> parseResolution(const std::string& option, const std::string& text);
+/// @brief "A,B,...": one or more finite numbers.
+std::vector<double> parseNumberList(const std::string& option, const std::string& text);
 
 } // namespace zeta::cli

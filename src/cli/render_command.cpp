@@ -1,6 +1,7 @@
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
 #include "cli/progress_bar.h"
+#include "cli/scene_options.h"
 #include "core/error.h"
 #include "render/atomic_file.h"
 #include "render/image_io.h"
@@ -20,11 +21,11 @@ namespace {
 
 /// Option values as typed; parsed strictly after CLI11 has split the command line.
 struct RenderArgs {
-    std::string input, output, png, grid;
-    std::string sampler = "trilinear", quadrature = "riemann", zeta = "table";
-    std::string tableSize, step, offset, seed, extinction, emission, background, minTransmittance;
-    std::string eye, lookat, up, fov, ortho, res, threads;
-    bool dense = false, stats = false, sanitize = false, fromLevelSet = false, jitter = false, reference = false;
+    SceneArgs scene;
+    std::string output, png;
+    std::string quadrature = "riemann", zeta = "table";
+    std::string tableSize, step, offset, seed;
+    bool dense = false, stats = false, jitter = false, reference = false;
 };
 
 bool
@@ -36,8 +37,7 @@ endsWith(const std::string& s, const std::string& suffix)
 RenderSettings
 toSettings(const RenderArgs& a)
 {
-    RenderSettings s;
-    s.sampler = a.sampler == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
+    RenderSettings s = sceneSettings(a.scene, RenderSettings{});
     s.quadrature = a.quadrature == "max"      ? Quadrature::Max
                    : a.quadrature == "exact"  ? Quadrature::Exact
                    : a.quadrature == "linear" ? Quadrature::Linear
@@ -48,17 +48,6 @@ toSettings(const RenderArgs& a)
     if (!a.offset.empty()) s.offset = parseNumber("--offset", a.offset);
     if (!a.seed.empty()) s.seed = parseUint64("--seed", a.seed);
     s.jitter = a.jitter;
-    if (!a.extinction.empty()) s.extinction = parseNumber("--extinction", a.extinction);
-    if (!a.emission.empty()) s.emission = parseVec3("--emission", a.emission);
-    if (!a.background.empty()) s.background = parseVec3("--background", a.background);
-    if (!a.minTransmittance.empty()) s.minTransmittance = parseNumber("--min-transmittance", a.minTransmittance);
-    if (!a.eye.empty()) s.camera.eye = parseVec3("--eye", a.eye);
-    if (!a.lookat.empty()) s.camera.lookat = parseVec3("--lookat", a.lookat);
-    if (!a.up.empty()) s.camera.up = parseVec3("--up", a.up);
-    if (!a.fov.empty()) s.camera.fovDegrees = parseNumber("--fov", a.fov);
-    if (!a.ortho.empty()) s.camera.orthoWidth = parseNumber("--ortho", a.ortho);
-    if (!a.res.empty()) std::tie(s.width, s.height) = parseResolution("--res", a.res);
-    if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     s.dense = a.dense;
     validate(s);  // ranges are checked here, once, with the same messages as for library callers
     return s;
@@ -108,15 +97,10 @@ run(const RenderArgs& a)
         throw InputError("-o " + a.output + ": the output must end in .exr or .png");
     }
     if (!a.png.empty() && !endsWith(a.png, ".png")) throw InputError("--png " + a.png + ": must end in .png");
-    if (!exr.empty()) checkOutput("-o", exr, a.input);
-    if (!png.empty()) checkOutput(a.png.empty() ? "-o" : "--png", png, a.input);
+    if (!exr.empty()) checkOutput("-o", exr, a.scene.input);
+    if (!png.empty()) checkOutput(a.png.empty() ? "-o" : "--png", png, a.scene.input);
 
-    const DensityVolume volume = DensityVolume::load(
-        a.input, a.grid, a.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse, a.fromLevelSet);
-    if (volume.badVoxels().total() > 0 || volume.badVoxels().badBackground) {
-        std::cerr << "zeta: warning: " << volume.label() << ": " << volume.badVoxels().describe()
-                  << " rendered as 0 (--sanitize)\n";
-    }
+    const DensityVolume volume = loadSceneVolume(a.scene);
 
     RenderResult result;
     {
@@ -151,12 +135,9 @@ addRenderCommand(CLI::App& app)
 {
     auto args = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand("render", "Render a fog volume to OpenEXR (and/or PNG)");
-    cmd->add_option("input", args->input, "Input .vdb file")->required();
+    addSceneOptions(cmd, args->scene, RenderSettings{});
     cmd->add_option("-o,--output", args->output, "Output image: .exr (float RGBA) or .png (8-bit sRGB)")->required();
     cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG preview");
-    cmd->add_option("--grid", args->grid, "Grid to render: NAME or NAME[K] (default: 'density', else the first scalar grid)");
-    cmd->add_option("--sampler", args->sampler, "Reconstruction: trilinear or nearest (default trilinear)")
-        ->check(CLI::IsMember({"trilinear", "nearest"}));
     cmd->add_option("--quadrature", args->quadrature,
                     "Rule: riemann, g=L(1-zeta) (default); max, g=L*tau*dt; exact, cell by cell (nearest); "
                     "linear, tau linear between samples")
@@ -171,21 +152,8 @@ addRenderCommand(CLI::App& app)
         ->check(CLI::IsMember({"table", "exact"}));
     cmd->add_option("--table-size", args->tableSize, "Intervals of the opacity table (default 4096)");
     cmd->add_option("--step", args->step, "Step, in voxels of the shortest voxel edge (default 0.5)");
-    cmd->add_option("--extinction", args->extinction, "sigma_t per unit density, per world unit (default 1)");
-    cmd->add_option("--emission", args->emission, "Source radiance L as R,G,B (default 1,1,1)");
-    cmd->add_option("--background", args->background, "Background I0 as R,G,B (default 0,0,0)");
-    cmd->add_option("--min-transmittance", args->minTransmittance, "Stop a ray when T falls below this; 0 never (default 1e-6)");
     cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path");
-    cmd->add_option("--eye", args->eye, "Camera position X,Y,Z in world units (default: frame the volume)");
-    cmd->add_option("--lookat", args->lookat, "Point the camera looks at X,Y,Z (default: the volume's centre)");
-    cmd->add_option("--up", args->up, "Up direction X,Y,Z (default 0,1,0)");
-    cmd->add_option("--fov", args->fov, "Vertical field of view in degrees (default 40)");
-    cmd->add_option("--ortho", args->ortho, "Orthographic camera of this world width");
-    cmd->add_option("--res", args->res, "Image size WxH (default 640x480)");
-    cmd->add_option("--threads", args->threads, "Threads (default 0: all cores)");
     cmd->add_flag("--stats", args->stats, "Print rays, samples, spans, skipped length, time and rate");
-    cmd->add_flag("--from-level-set", args->fromLevelSet, "Render a level-set grid as the fog volume sdfToFogVolume makes of it");
-    cmd->add_flag("--sanitize", args->sanitize, "Render NaN, infinite and negative voxels as 0 instead of refusing");
     return [args] { run(*args); };
 }
 

@@ -9,6 +9,7 @@
 #include "integrate/optical_table.h"
 
 #include <cmath>
+#include <numbers>
 
 namespace zeta {
 
@@ -50,11 +51,25 @@ struct ExactZeta {
     double zeta(double x, double /*oneMinusZeta*/) const { return std::exp(-x); }
 };
 
-/// 1 - zeta from the table (zeta itself is then 1 - that, formed in double).
+/// @brief 1 - zeta from the table for thin steps (zeta itself is then 1 - that, formed in
+/// double); steps of depth kThickStepDepth or more by exp, as ExactZeta.
+/// @details Why thick steps leave the table: 1 - (1 - zeta) keeps zeta's relative precision
+/// only while zeta >= 1/2. Past that it cancels (T 0.75% off after 16 steps of depth 10, and
+/// 0 for e^-40 once 1 - zeta rounds to 1), and the table's chord, which lies above the
+/// convex phi, takes 1 - zeta past 1: a negative zeta and T (from depth 18.7 with 4096
+/// intervals, 4 with 16). Each thick step at least halves T: few come before early termination.
 struct TableZeta {
+    /// Where zeta = 1/2.
+    static constexpr double kThickStepDepth = std::numbers::ln2;
     const OpticalTable* table;
-    double oneMinusZeta(double x) const { return table->oneMinusZeta(x); }
-    double zeta(double /*x*/, double oneMinusZeta) const { return 1.0 - oneMinusZeta; }
+    double oneMinusZeta(double x) const
+    {
+        return x < kThickStepDepth ? table->oneMinusZeta(x) : -std::expm1(-x);
+    }
+    double zeta(double x, double oneMinusZeta) const
+    {
+        return x < kThickStepDepth ? 1.0 - oneMinusZeta : std::exp(-x);
+    }
 };
 
 } // namespace zeta

@@ -63,6 +63,15 @@ struct RayResult {
     double spanLength = 0.0;    ///< world length inside spans
     bool terminated = false;
 
+    /// @brief T below this is flushed to 0.
+    /// @details What is left adds under 1e-261 to any pixel a float can hold (T * I0, T * L),
+    /// but left alone T sinks through the denormal range, where each multiply is several
+    /// times slower: with --min-transmittance 0 a ray lingering there rendered 3x slower.
+    /// Why a flush here and not the FPU's flush-to-zero/denormals-are-zero in the workers:
+    /// no thread state, portable, and denormal voxel values (1e-40f) keep counting, which
+    /// denormals-are-zero would read as 0.
+    static constexpr double kFlushTransmittance = 1e-300;
+
     /// One step of value-optical-depth x, opacity 1 - zeta and transmittance zeta.
     template <typename RuleT>
     void addStep(double x, double oneMinusZeta, double zeta, const openvdb::Vec3d& L)
@@ -70,6 +79,7 @@ struct RayResult {
         C += L * (T * RuleT::weight(x, oneMinusZeta));
         alpha += T * oneMinusZeta;
         T *= zeta;
+        if (T < kFlushTransmittance) T = 0.0;
     }
 };
 

@@ -16,6 +16,8 @@ struct Image {
     std::vector<float> rgba;
     /// Key/value pairs describing how the image was made (written into the EXR header).
     std::vector<std::pair<std::string, std::string>> metadata;
+    /// Single-channel AOV layers (name, width*height values), written as EXR channels.
+    std::vector<std::pair<std::string, std::vector<float>>> layers;
 
     Image() = default;
     Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * h * 4, 0.0f) {}

@@ -25,6 +25,7 @@ writeExr(const Image& image, const std::string& path)
             Imf::Header header(image.width, image.height);
             header.compression() = Imf::ZIP_COMPRESSION;
             for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+            for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(Imf::FLOAT));
             for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
 
             Imf::FrameBuffer fb;
@@ -32,6 +33,10 @@ writeExr(const Image& image, const std::string& path)
             char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data()));
             const char* names[4] = {"R", "G", "B", "A"};
             for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+            for (const auto& [name, values] : image.layers) {
+                char* layerBase = const_cast<char*>(reinterpret_cast<const char*>(values.data()));
+                fb.insert(name, Imf::Slice(Imf::FLOAT, layerBase, sizeof(float), sizeof(float) * image.width));
+            }
 
             Imf::OutputFile file(tmp.c_str(), header);
             file.setFrameBuffer(fb);

@@ -4,6 +4,7 @@
 
 #include "render/image_difference.h"
 #include "render/image_io.h"
+#include "study/accuracy_study.h"
 #include "support/test_volumes.h"
 
 #include <openvdb/openvdb.h>
@@ -31,6 +32,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -857,6 +859,98 @@ TEST_F(Cli, DiffRefusesMissingAndMismatchedImages)
     expectRefusal(runZeta({"diff", small, outDir() + "/none.exr"}), "none.exr: cannot read EXR");
     expectRefusal(runZeta({"diff", small, large}), "is 32x24");
     expectRefusal(runZeta({"diff", small, small, "--tolerance", "-1"}), "--tolerance -1");
+}
+
+// ---------------------------------------------------------------------------------------
+// zeta study: every rule, step and opacity mode timed and compared with the reference
+
+/// `study INPUT --out DIR --res 16x12 --steps 1,0.5 --repeats 1 EXTRA...` (without the defaults
+/// EXTRA sets): a study of a few seconds.
+std::vector<std::string>
+tinyStudy(const std::string& input, const std::string& out, const std::vector<std::string>& extra = {})
+{
+    std::vector<std::string> args{"study", input, "--out", out};
+    for (const auto& [option, value] : {std::pair{"--res", "16x12"}, {"--steps", "1,0.5"}, {"--repeats", "1"}}) {
+        if (std::find(extra.begin(), extra.end(), option) != extra.end()) continue;
+        args.push_back(option);
+        args.push_back(value);
+    }
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+}
+
+/// Runs of a trilinear study with two steps: 3 rules x (2 steps x 2 opacity modes + the other table sizes).
+const std::size_t kTinyStudyRuns = 3 * (2 * 2 + StudyPlan{}.finestStepTableSizes.size());
+
+TEST_F(Cli, StudyWritesCsvTableAndPlot)
+{
+    const std::string dir = outDir() + "/study/nested";  // created, parents included
+    const RunResult r = runZeta(tinyStudy(boxInput(), dir));
+    expectSuccess(r);
+    std::ifstream in(dir + "/study.csv");
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    ASSERT_EQ(lines.size(), kTinyStudyRuns + 1) << r;
+    EXPECT_EQ(lines[0].rfind("rule,zeta,table_size,step_voxels,samples,median_seconds,rmse,max_error", 0), 0u)
+        << lines[0];
+    EXPECT_EQ(lines[1].rfind("riemann,table,4096,1,", 0), 0u) << lines[1];
+    EXPECT_NE(r.out.find("| rule | zeta | table | step (voxels) |"), std::string::npos) << r;
+    EXPECT_GE(std::count(r.out.begin(), r.out.end(), '\n'), std::ptrdiff_t(kTinyStudyRuns + 2)) << "a table row a run\n" << r;
+
+    // The plot needs python3 with matplotlib; without it the CSV still comes, with a warning.
+    const std::string png = dir + "/study.png";
+    if (fs::exists(png)) {
+        const std::vector<char> bytes = readBytes(png);
+        ASSERT_GT(bytes.size(), kPngSignature.size());
+        for (std::size_t k = 0; k < kPngSignature.size(); ++k) EXPECT_EQ(std::uint8_t(bytes[k]), kPngSignature[k]);
+        EXPECT_EQ(r.err.find("no plot"), std::string::npos) << r;
+    } else {
+        EXPECT_NE(r.err.find("zeta: warning: no plot:"), std::string::npos) << r;
+        EXPECT_NE(r.err.find("install python3-matplotlib"), std::string::npos)
+            << "only a missing python3 or matplotlib may leave out the plot\n" << r;
+    }
+    EXPECT_EQ(tempFilesIn(dir), std::vector<std::string>{});
+}
+
+TEST_F(Cli, StudyWithNearestAddsTheExactRule)
+{
+    const RunResult r = runZeta(tinyStudy(boxInput(), outDir(), {"--sampler", "nearest"}));
+    expectSuccess(r);
+    std::ifstream in(outDir() + "/study.csv");
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    ASSERT_EQ(lines.size(), kTinyStudyRuns + 2) << r;
+    EXPECT_EQ(lines.back().rfind("exact,exact,,,", 0), 0u) << lines.back();
+}
+
+TEST_F(Cli, StudyRefusesBadOptionsAndWritesNothing)
+{
+    const std::string in = boxInput();
+    const std::string dir = outDir() + "/study";
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--repeats", "0"})), "--repeats 0");
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--steps", "1,x"})), "--steps '1,x'");
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--steps", "0.5,0"})), "--steps: 0 is not a step");
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--res", "0x12"})), "--res");
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--quadrature", "max"})), "--quadrature");
+    expectRefusal(runZeta(tinyStudy(inDir() + "/missing.vdb", dir)), "missing.vdb");
+    expectRefusal(runZeta({"study", in}), "--out");
+    expectOutputEmpty();
+
+    const std::string file = outDir() + "/taken";
+    writeBytes(file, {'x'});
+    expectRefusal(runZeta(tinyStudy(in, file)), "taken: is a file, not a folder");
+    EXPECT_EQ(readBytes(file), std::vector<char>{'x'});
+}
+
+TEST_F(Cli, StudyHelpListsSceneAndStudyOptions)
+{
+    const RunResult r = runZeta({"study", "--help"});
+    expectSuccess(r);
+    for (const char* option : {"--out", "--repeats", "--steps", "--res", "--eye", "--lookat", "--up", "--fov", "--ortho",
+                               "--extinction", "--emission", "--background", "--sampler", "--grid", "--threads",
+                               "--from-level-set", "--sanitize", "320x240"}) {
+        EXPECT_NE(r.out.find(option), std::string::npos) << "help lacks " << option << "\n" << r;
+    }
 }
 
 } // namespace

@@ -1,0 +1,212 @@
+#include "cli/commands.h"
+#include "cli/option_parsing.h"
+#include "cli/progress_bar.h"
+#include "cli/scene_options.h"
+#include "core/error.h"
+#include "render/atomic_file.h"
+#include "study/accuracy_study.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+extern char** environ;
+
+namespace zeta::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The study's image size: small enough that the whole sweep runs in minutes on 2 cores.
+constexpr int kStudyWidth = 320, kStudyHeight = 240;
+/// The plot script (tools/plot_study.py) exits with this when python3 lacks matplotlib.
+constexpr int kPlotExitNoMatplotlib = 3;
+/// What a shell-less spawn reports when the interpreter is not installed.
+constexpr int kExitCommandNotFound = 127;
+/// A child killed by signal S reports 128 + S, as a shell would.
+constexpr int kExitSignalBase = 128;
+
+/// The plot script, in the source tree the executable was built from.
+const std::string kPlotScript = std::string(ZETA_TOOLS_DIR) + "/plot_study.py";
+const std::string kPython = "python3";
+
+/// Option values as typed; parsed strictly after CLI11 has split the command line.
+struct StudyArgs {
+    SceneArgs scene;
+    std::string out, repeats, steps;
+};
+
+std::string
+formatNumber(double v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+
+RenderSettings
+studyDefaults()
+{
+    RenderSettings s;
+    s.width = kStudyWidth;
+    s.height = kStudyHeight;
+    return s;
+}
+
+StudyPlan
+toPlan(const StudyArgs& a)
+{
+    StudyPlan plan;
+    constexpr int kAnyInt = std::numeric_limits<int>::max();  // the range is validate()'s job
+    if (!a.repeats.empty()) plan.repeats = parseInt("--repeats", a.repeats, std::numeric_limits<int>::min(), kAnyInt);
+    if (!a.steps.empty()) plan.stepsVoxels = parseNumberList("--steps", a.steps);
+    validate(plan);
+    return plan;
+}
+
+/// Refuses an --out that exists and is not a folder (before any work).
+void
+checkOutFolder(const std::string& dir)
+{
+    if (dir.empty()) throw InputError("--out: give a folder");
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": is a file, not a folder");
+}
+
+/// Creates --out if missing and checks that both outputs can be written into it.
+void
+prepareOutFolder(const std::string& dir, const std::string& csv, const std::string& png)
+{
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
+    checkWritable(csv);
+    checkWritable(png);
+}
+
+/// Thrown inside the atomic write of the plot when the script did not make one.
+struct PlotFailure {
+    std::string why;
+    bool missingPackage = false;  ///< python3 or matplotlib is not installed
+};
+
+/// @brief Runs `python3 tools/plot_study.py CSV OUT --title=TITLE` (no shell) and waits.
+/// @return its exit status, kExitCommandNotFound if python3 could not be started.
+int
+runPlotScript(const std::string& csv, const std::string& out, const std::string& title)
+{
+    std::vector<std::string> args{kPython, kPlotScript, csv, out, "--title=" + title};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    if (::posix_spawnp(&pid, kPython.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+        return kExitCommandNotFound;
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    return WIFEXITED(status) ? WEXITSTATUS(status) : kExitSignalBase + WTERMSIG(status);
+}
+
+/// @brief Draws study.png from study.csv with tools/plot_study.py, atomically.
+/// @return false (after a warning on stderr) if no plot could be drawn.
+bool
+plot(const std::string& csv, const std::string& png, const std::string& title)
+{
+    try {
+        writeAtomically(png, [&](const std::string& tmp) {
+            std::error_code ec;
+            if (!fs::is_regular_file(kPlotScript, ec)) throw PlotFailure{kPlotScript + " is missing"};
+            const int status = runPlotScript(csv, tmp, title);
+            if (status == kExitCommandNotFound) throw PlotFailure{kPython + " is not installed", true};
+            if (status == kPlotExitNoMatplotlib) throw PlotFailure{kPython + " cannot import matplotlib", true};
+            if (status != 0) throw PlotFailure{kPlotScript + " failed with exit status " + std::to_string(status)};
+            if (!fs::is_regular_file(tmp, ec)) throw PlotFailure{kPlotScript + " wrote no image"};
+        });
+    } catch (const PlotFailure& f) {
+        std::cerr << "zeta: warning: no plot: " << f.why << "; " << csv << " is written, " << png << " is not"
+                  << (f.missingPackage ? " (install python3-matplotlib, e.g. with tools/setup.sh)" : "") << "\n";
+        return false;
+    }
+    return true;
+}
+
+void
+printReference(const StudyReference& r)
+{
+    std::cout << "reference: " << quadratureName(r.rule) << " rule, exact exp, no early termination";
+    if (r.stepVoxels > 0.0) {
+        std::cout << ", step " << stepText(r.stepVoxels) << " voxel (last halving changed a pixel channel by at most "
+                  << std::setprecision(2) << std::scientific << r.lastChange << std::defaultfloat << ")";
+    }
+    std::cout << std::setprecision(3) << ", " << r.seconds << " s\n";
+}
+
+void
+run(const StudyArgs& a)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    const RenderSettings scene = sceneSettings(a.scene, studyDefaults());
+    validate(scene);
+    const StudyPlan plan = toPlan(a);
+    checkOutFolder(a.out);
+    const std::string csv = (fs::path(a.out) / "study.csv").string();
+    const std::string png = (fs::path(a.out) / "study.png").string();
+
+    const DensityVolume volume = loadSceneVolume(a.scene);
+    prepareOutFolder(a.out, csv, png);
+
+    StudyResult result;
+    {
+        auto bar = std::make_shared<ProgressBar>();
+        result = runStudy(volume, scene, plan, [bar](double f) { bar->update(f); });
+    }
+    if (!result.reference.converged) {
+        std::cerr << "zeta: warning: the reference did not converge: halving the step to "
+                  << stepText(result.reference.stepVoxels) << " voxel still changed a pixel by "
+                  << result.reference.lastChange << "\n";
+    }
+    writeStudyCsv(result, csv);
+    const std::string sampler = scene.sampler == SamplerKind::Nearest ? "nearest" : "trilinear";
+    const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
+    const bool plotted = plot(csv, png, volume.label() + ", " + size + ", " + sampler);
+
+    std::cout << "zeta study: " << volume.label() << ", " << size << ", " << sampler << " sampler, "
+              << (plan.repeats == 1 ? "one render a run" : "median of " + std::to_string(plan.repeats) + " renders a run")
+              << "\n";
+    printReference(result.reference);
+    std::cout << "\n" << studyMarkdown(result) << "\n";
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "zeta: wrote " << csv << (plotted ? " " + png : "") << " (" << result.rows.size() << " runs, "
+              << std::fixed << std::setprecision(1) << seconds << " s)\n";
+}
+
+} // namespace
+
+std::function<void()>
+addStudyCommand(CLI::App& app)
+{
+    auto args = std::make_shared<StudyArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "study", "What accuracy costs in time: every rule, step and opacity mode, timed and compared with the reference");
+    addSceneOptions(cmd, args->scene, studyDefaults());
+    cmd->add_option("--out", args->out, "Folder for study.csv and study.png (created if missing)")->required();
+    std::string steps;
+    for (double step : StudyPlan{}.stepsVoxels) steps += (steps.empty() ? "" : ",") + formatNumber(step);
+    cmd->add_option("--steps", args->steps, "Steps to sweep, in voxels, comma-separated (default " + steps + ")");
+    cmd->add_option("--repeats", args->repeats,
+                    "Renders timed per run; the median is kept (default " + std::to_string(StudyPlan{}.repeats) + ")");
+    return [args] { run(*args); };
+}
+
+} // namespace zeta::cli

@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""Plot a `zeta study` CSV: RMSE against median render time, log-log.
+
+One colour per rule and one line per rule and opacity mode (solid: table, dashed: exact
+exp), through its steps from coarse to fine; runs alone in their group (other table sizes
+at the finest step, the step-free exact rule) are single markers. The Pareto front (the
+CSV's pareto column) is a black staircase through ringed points.
+
+    python3 tools/plot_study.py study.csv study.png [--title=TEXT]
+
+Exit status: 0 written, 2 bad arguments or CSV, 3 matplotlib is not installed
+(Debian: apt-get install python3-matplotlib). Without matplotlib it retries under Debian's
+/usr/bin/python3, where that package installs it.
+"""
+
+import argparse
+import csv
+import os
+import sys
+
+EXIT_BAD_INPUT = 2
+EXIT_NO_MATPLOTLIB = 3
+
+# Debian's python3-matplotlib is installed for this interpreter; a python3 found first on
+# PATH (pyenv, a virtual environment) may lack it.
+SYSTEM_PYTHON = "/usr/bin/python3"
+
+# An RMSE of exactly 0 cannot sit on a log axis: it is drawn this factor below the
+# smallest positive one, with a downward triangle.
+ZERO_ERROR_FACTOR = 0.1
+# Used when no run has a positive RMSE at all.
+FALLBACK_ERROR_FLOOR = 1e-12
+
+FIGURE_INCHES = (11.0, 6.0)
+DPI = 120
+REQUIRED_COLUMNS = ("rule", "zeta", "table_size", "step_voxels", "median_seconds", "rmse", "pareto")
+
+RULE_COLOURS = {"riemann": "tab:blue", "max": "tab:orange", "linear": "tab:green", "exact": "tab:red"}
+OTHER_COLOUR = "tab:gray"
+ZETA_LINE_STYLES = {"table": "-", "exact": "--"}
+# Markers of the runs that are alone in their group, cycled by table size.
+SINGLE_MARKERS = ("^", "D", "P", "X", "*")
+
+
+def step_label(text):
+    """'0.125' -> '1/8', '2' -> '2'."""
+    step = float(text)
+    inverse = 1.0 / step
+    if step < 1.0 and inverse == round(inverse):
+        return "1/%d" % round(inverse)
+    return "%g" % step
+
+
+def group_key(row):
+    return (row["rule"], row["zeta"], row["table_size"])
+
+
+def group_name(rule, zeta, table_size):
+    if rule == "exact":
+        return "exact (cell by cell)"
+    if zeta == "table":
+        return "%s, table %s" % (rule, table_size)
+    return "%s, exact exp" % rule
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in REQUIRED_COLUMNS if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError("%s: missing columns %s" % (path, ", ".join(missing)))
+        rows = []
+        for row in reader:
+            row["seconds"] = float(row["median_seconds"])
+            row["error"] = float(row["rmse"])
+            row["step"] = float(row["step_voxels"]) if row["step_voxels"] else 0.0
+            row["on_front"] = row["pareto"] == "1"
+            rows.append(row)
+    if not rows:
+        raise ValueError("%s: no runs" % path)
+    return rows
+
+
+def rerun_with_system_python():
+    """Re-execute this script under SYSTEM_PYTHON if that is another interpreter (no return)."""
+    if not os.path.exists(SYSTEM_PYTHON):
+        return
+    if os.path.realpath(sys.executable) == os.path.realpath(SYSTEM_PYTHON):
+        return
+    os.execv(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:])
+
+
+def plot(plt, rows, title, path):
+    positive = [r["error"] for r in rows if r["error"] > 0.0]
+    floor = min(positive) * ZERO_ERROR_FACTOR if positive else FALLBACK_ERROR_FLOOR
+    for r in rows:
+        r["plotted"] = r["error"] if r["error"] > 0.0 else floor
+
+    groups = {}
+    for r in rows:
+        groups.setdefault(group_key(r), []).append(r)
+
+    fig, ax = plt.subplots(figsize=FIGURE_INCHES)
+    single_sizes = sorted({key[2] for key, members in groups.items() if len(members) == 1 and key[2]}, key=int)
+    for (rule, zeta, table_size), members in groups.items():
+        colour = RULE_COLOURS.get(rule, OTHER_COLOUR)
+        label = group_name(rule, zeta, table_size)
+        members.sort(key=lambda r: -r["step"])  # coarse to fine
+        xs = [r["seconds"] for r in members]
+        ys = [r["plotted"] for r in members]
+        if len(members) > 1:
+            ax.plot(xs, ys, ZETA_LINE_STYLES.get(zeta, ":"), marker="o", markersize=4, color=colour, label=label)
+            for r in (members[0], members[-1]):  # to read the steps off the plot
+                ax.annotate(step_label(r["step_voxels"]), (r["seconds"], r["plotted"]), textcoords="offset points",
+                            xytext=(4, 4), fontsize=7, color=colour)
+        else:
+            marker = "s" if not table_size else SINGLE_MARKERS[single_sizes.index(table_size) % len(SINGLE_MARKERS)]
+            step = " at step %s" % step_label(members[0]["step_voxels"]) if members[0]["step_voxels"] else ""
+            ax.plot(xs, ys, marker, markersize=6, color=colour, label=label + step)
+        for r in members:
+            if r["error"] <= 0.0:
+                ax.plot(r["seconds"], r["plotted"], "v", color=colour, markersize=9)
+
+    front = sorted((r for r in rows if r["on_front"]), key=lambda r: r["seconds"])
+    if front:
+        fx = [r["seconds"] for r in front]
+        fy = [r["plotted"] for r in front]
+        ax.plot(fx, fy, "k-", drawstyle="steps-post", linewidth=0.8, label="Pareto front")
+        ax.plot(fx, fy, "o", markersize=11, markerfacecolor="none", markeredgecolor="k")
+    if len(positive) < len(rows):
+        ax.plot([], [], "kv", label="RMSE 0 (drawn at %.0e)" % floor)
+
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("median wall time of one render (s)")
+    ax.set_ylabel("RMSE against the reference (all channels)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))  # beside the plot, hiding no point
+    fig.tight_layout()
+    fig.savefig(path, format="png", dpi=DPI, bbox_inches="tight")
+
+
+def main():
+    parser = argparse.ArgumentParser(description="Plot a zeta study CSV (RMSE against time, log-log).")
+    parser.add_argument("csv")
+    parser.add_argument("png", help="output image (always PNG, whatever its name)")
+    parser.add_argument("--title", default="zeta study")
+    args = parser.parse_args()
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        rerun_with_system_python()
+        print("plot_study.py: matplotlib is not installed (Debian: apt-get install python3-matplotlib)",
+              file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+
+    try:
+        rows = read_rows(args.csv)
+    except (OSError, ValueError, KeyError) as e:
+        print("plot_study.py: %s" % e, file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        plot(plt, rows, args.title, args.png)
+    except OSError as e:
+        print("plot_study.py: %s: %s" % (args.png, e), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
