@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "render/atomic_file.h"
 #include "render/image_io.h"
+#include "render/error_estimate.h"
 #include "render/reference.h"
 #include "render/renderer.h"
 #include "vdb/density_volume.h"
@@ -14,6 +15,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 
 namespace zeta::cli {
 
@@ -24,8 +26,8 @@ struct RenderArgs {
     SceneArgs scene;
     std::string output, png;
     std::string quadrature = "riemann", zeta = "table";
-    std::string tableSize, step, offset, seed;
-    bool dense = false, stats = false, jitter = false, reference = false;
+    std::string tableSize, step, offset, seed, tolerance;
+    bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
 };
 
 bool
@@ -102,11 +104,25 @@ run(const RenderArgs& a)
 
     const DensityVolume volume = loadSceneVolume(a.scene);
 
+    const double tolerance = a.tolerance.empty() ? 0.0 : parseNumber("--tolerance", a.tolerance);
+    if (!a.tolerance.empty() && !(tolerance > 0.0)) throw InputError("--tolerance " + a.tolerance + ": must be > 0");
+    if (a.reference && (a.estimateError || !a.tolerance.empty())) {
+        throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
+    }
+
     RenderResult result;
+    std::optional<EstimatedRender> estimate;
     {
         auto bar = std::make_shared<ProgressBar>();
         const ProgressCallback progress = [bar](double f) { bar->update(f); };
-        if (a.reference) {
+        if (!a.tolerance.empty()) {
+            estimate = renderToTolerance(volume, settings, tolerance, progress);
+        } else if (a.estimateError) {
+            estimate = renderWithErrorEstimate(volume, settings, progress);
+        }
+        if (estimate) {
+            result = std::move(estimate->render);
+        } else if (a.reference) {
             ReferenceResult ref = renderReference(volume, settings, progress);
             if (!ref.converged) {
                 std::cerr << "zeta: warning: the reference did not converge: halving the step to " << ref.stepVoxels
@@ -121,6 +137,15 @@ run(const RenderArgs& a)
     if (!png.empty()) writePng(result.image, png);
 
     if (a.stats) printStats(result, volume);
+    if (a.stats && estimate) {
+        std::cout << std::scientific << std::setprecision(3) << "error       estimated max " << estimate->maxError
+                  << ", rms " << estimate->rmsError << " (Richardson, order " << estimate->order << ", step "
+                  << std::defaultfloat << estimate->stepVoxels << " voxels, " << estimate->renders << " renders)\n";
+    }
+    if (!a.tolerance.empty() && estimate->maxError > tolerance) {
+        std::cerr << "zeta: warning: --tolerance " << tolerance << " not met: estimated max error "
+                  << estimate->maxError << " at step " << estimate->stepVoxels << " voxels\n";
+    }
     std::cout << std::fixed << std::setprecision(3) << "zeta: wrote";
     if (!exr.empty()) std::cout << " " << exr;
     if (!png.empty()) std::cout << " " << png;
@@ -152,6 +177,11 @@ addRenderCommand(CLI::App& app)
         ->check(CLI::IsMember({"table", "exact"}));
     cmd->add_option("--table-size", args->tableSize, "Intervals of the opacity table (default 4096)");
     cmd->add_option("--step", args->step, "Step, in voxels of the shortest voxel edge (default 0.5)");
+    cmd->add_flag("--estimate-error", args->estimateError,
+                  "Also render at half the step and write a per-pixel error estimate as the EXR layer 'error' "
+                  "(Richardson); --stats prints its max and RMS");
+    cmd->add_option("--tolerance", args->tolerance,
+                    "Pick the step so that the estimated max error stays below this (starting from --step)");
     cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path");
     cmd->add_flag("--stats", args->stats, "Print rays, samples, spans, skipped length, time and rate");
     return [args] { run(*args); };

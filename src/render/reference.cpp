@@ -2,6 +2,7 @@
 
 #include "render/image_difference.h"
 
+#include <cmath>
 #include <limits>
 
 namespace zeta {
@@ -11,7 +12,25 @@ namespace {
 /// Where the trilinear reference's step halving starts, in voxels.
 constexpr double kFirstReferenceStep = 0.25;
 /// The finest step it tries before giving up on kReferenceTolerance, in voxels.
-constexpr double kFinestReferenceStep = 1.0 / 512.0;
+constexpr double kFinestReferenceStep = 1.0 / 1024.0;
+
+/// A change of this many float spacings of a pixel value is rounding of the float image,
+/// not a change of the integral: near 1 one spacing is 1.2e-7, above kReferenceTolerance.
+constexpr double kFloatRoundingSpacings = 2.0;
+
+/// The largest per-channel change between two images that exceeds float rounding (else 0).
+double
+changeBeyondFloatRounding(const Image& a, const Image& b)
+{
+    double worst = 0.0;
+    for (std::size_t k = 0; k < a.rgba.size(); ++k) {
+        const double d = std::abs(double(a.rgba[k]) - double(b.rgba[k]));
+        const float big = std::max(std::abs(a.rgba[k]), std::abs(b.rgba[k]));
+        const double spacing = double(std::nextafter(big, INFINITY) - big);
+        if (d > kFloatRoundingSpacings * spacing) worst = std::max(worst, d);
+    }
+    return worst;
+}
 
 } // namespace
 
@@ -39,7 +58,7 @@ renderReference(const DensityVolume& volume, const RenderSettings& settings, con
     while (s.stepVoxels * 0.5 >= kFinestReferenceStep) {
         s.stepVoxels *= 0.5;
         RenderResult finer = render(volume, s, progress);
-        ref.lastChange = compareImages(finer.image, ref.render.image).maxAbs;
+        ref.lastChange = changeBeyondFloatRounding(finer.image, ref.render.image);
         ref.render = std::move(finer);
         ref.stepVoxels = s.stepVoxels;
         if (ref.lastChange <= kReferenceTolerance) {

@@ -21,7 +21,8 @@ constexpr double kReferenceTolerance = 1e-7;
 /// @details Double precision, exact exp, no early termination. Nearest sampler: the exact
 /// cell-by-cell rule, converged by construction. Trilinear: the linear rule, halving the
 /// step from a quarter voxel until halving changes no pixel by more than
-/// kReferenceTolerance (or the step reaches 1/512 voxel, then converged is false).
+/// kReferenceTolerance, beyond two float spacings of its value (the image's own rounding),
+/// or the step reaches 1/1024 voxel, then converged is false.
 ReferenceResult renderReference(const DensityVolume& volume, const RenderSettings& settings,
                                 const ProgressCallback& progress = {});
 
