@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include "core/error.h"
+#include "core/ray_box.h"
 #include "integrate/optical_table.h"
 #include "integrate/cell_march.h"
 #include "integrate/linear_march.h"
@@ -44,28 +45,6 @@ bool
 finite(const openvdb::Vec3d& v)
 {
     return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-/// @brief Slab test of o + t d against @a box for t >= 0, in index space.
-/// @details A zero direction component (either sign) only constrains the origin. An empty
-/// box (min > max) is never hit: the slabs alone would let oblique rays through it.
-bool
-clipToBox(const openvdb::Vec3d& o, const openvdb::Vec3d& d, const openvdb::BBoxd& box, double& t0, double& t1)
-{
-    t0 = 0.0;
-    t1 = std::numeric_limits<double>::infinity();
-    if (box.empty()) return false;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0) {
-            if (o[a] < box.min()[a] || o[a] > box.max()[a]) return false;
-            continue;
-        }
-        double ta = (box.min()[a] - o[a]) / d[a], tb = (box.max()[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    return t1 > t0;
 }
 
 /// Everything the per-pixel work reads, shared by all threads.

@@ -2,6 +2,7 @@
 /// nearest sampler, the midpoint rule's error bound for trilinear ramps, and the emission
 /// of both quadrature rules.
 
+#include "support/render_helpers.h"
 #include "support/test_volumes.h"
 
 #include <gtest/gtest.h>
@@ -91,33 +92,9 @@ renderCentre(const DensityVolume& volume, const RenderSettings& s)
     return {openvdb::Vec3d(px[0], px[1], px[2]), double(px[3]), r.stats};
 }
 
-double
-relativeError(double value, double exact)
-{
-    return std::abs(value - exact) / std::abs(exact);
-}
-
-std::string
-describe(const RenderSettings& s)
-{
-    return std::string(s.sampler == SamplerKind::Nearest ? "nearest" : "trilinear") + " step " +
-           std::to_string(s.stepVoxels) + (s.zeta == ZetaMode::Exact ? " exact" : " table") +
-           (s.dense ? " dense" : " sparse");
-}
-
-/// Calls f(settings) for both zeta modes and both paths.
-template <typename F>
-void
-forEachZetaAndPath(RenderSettings s, F&& f)
-{
-    for (const ZetaMode zeta : {ZetaMode::Table, ZetaMode::Exact}) {
-        for (const bool dense : {false, true}) {
-            s.zeta = zeta;
-            s.dense = dense;
-            f(s);
-        }
-    }
-}
+using test::describe;
+using test::forEachZetaAndPath;
+using test::relativeError;
 
 /// Box length along z under the nearest convention: voxels [a, b] own [a - 1/2, b + 1/2].
 double

@@ -6,9 +6,11 @@
 /// and spans ending exactly on a sample. Every case checks: no NaN or Inf, 0 <= T <= 1,
 /// T never rising along the ray, and the closed form where there is one.
 
+#include "core/ray_box.h"
 #include "integrate/optical_table.h"
 #include "integrate/ray_march.h"
 #include "render/image_difference.h"
+#include "support/render_helpers.h"
 #include "support/test_volumes.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
@@ -77,33 +79,9 @@ constexpr double kMaxDenormalSlowdown = 3.0;
 /// regression and leaves room for timing noise on either side.
 constexpr double kMaxLingeringSlowdown = 1.5;
 
-double
-relativeError(double value, double exact)
-{
-    return std::abs(value - exact) / std::abs(exact);
-}
-
-std::string
-describe(const RenderSettings& s)
-{
-    return std::string(s.sampler == SamplerKind::Nearest ? "nearest" : "trilinear") + " step " +
-           std::to_string(s.stepVoxels) + (s.zeta == ZetaMode::Exact ? " exact" : " table") +
-           (s.dense ? " dense" : " sparse");
-}
-
-/// Calls f(settings) for both zeta modes and both paths.
-template <typename F>
-void
-forEachZetaAndPath(RenderSettings s, F&& f)
-{
-    for (const ZetaMode zeta : {ZetaMode::Table, ZetaMode::Exact}) {
-        for (const bool dense : {false, true}) {
-            s.zeta = zeta;
-            s.dense = dense;
-            f(s);
-        }
-    }
-}
+using test::describe;
+using test::forEachZetaAndPath;
+using test::relativeError;
 
 /// Calls f(settings) for both samplers, both zeta modes and both paths.
 template <typename F>
@@ -153,26 +131,6 @@ expectSaneImage(const Image& image, const std::string& what)
             }
         }
     }
-}
-
-/// @brief The renderer's slab test of o + t d against @a box for t >= 0, in index space.
-bool
-clipToBox(const Vec3d& o, const Vec3d& d, const openvdb::BBoxd& box, double& t0, double& t1)
-{
-    t0 = 0.0;
-    t1 = std::numeric_limits<double>::infinity();
-    if (box.empty()) return false;
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0.0) {
-            if (o[a] < box.min()[a] || o[a] > box.max()[a]) return false;
-            continue;
-        }
-        double ta = (box.min()[a] - o[a]) / d[a], tb = (box.max()[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    return t1 > t0;
 }
 
 /// The lattice the renderer marches for pixel (i, j): the camera ray in index space,
