@@ -161,5 +161,40 @@ TEST(ConvergenceOrder, ExactCellRuleEqualsTheClosedFormOnAnObliqueRay)
     EXPECT_GE(r.samples, std::uint64_t(last - first + 1)) << "one crossing per x-slab at least";
 }
 
+TEST(ConvergenceOrder, LinearIsExactForLinearSourceInAHomogeneousMedium)
+{
+    // Constant tau, L linear from L_f at the entry to L_b at the exit: Moreland's closed form
+    // I = L_f (1 - Psi) + L_b (Psi - zeta), Psi = (1 - zeta) / (tau D), for any step.
+    const double rho = 1.7, Lf = 0.2, Lb = 3.0;
+    const auto density = [&](const Vec3d&) { return rho; };
+    const auto source = [&](const Vec3d& p) { return Vec3d(Lf + (Lb - Lf) * p[0] / kLength); };
+    const double x = rho * kLength, zeta = std::exp(-x), psi = -std::expm1(-x) / x;
+    const double C = Lf * (1.0 - psi) + Lb * (psi - zeta);
+    for (const double dt : {0.3, 0.125, 0.01}) {
+        for (const double offset : {0.0, 0.5, 0.75}) {
+            const RayResult r = marchRayLinear(lattice(dt, offset), WholeRay(kLength), density, source, ExactZeta{},
+                                               medium());
+            // Every segment's linear source lies on the one line, so the sum is exact.
+            EXPECT_NEAR(r.C[0] / C, 1.0, kExactTolerance) << "dt " << dt << " offset " << offset;
+            EXPECT_NEAR(r.T / zeta, 1.0, kExactTolerance);
+        }
+    }
+}
+
+TEST(ConvergenceOrder, LinearSourceWeightsKeepRelativePrecisionForTinyDepths)
+{
+    // A nearly transparent ray: C = L_f x/2 + L_b x/2 to first order, never 0 or noise.
+    for (const double rho : {1e-12, 1e-9, 1e-5}) {
+        const auto density = [&](const Vec3d&) { return rho; };
+        const auto source = [&](const Vec3d& p) { return Vec3d(1.0 + p[0]); };  // L_f 1, L_b 2
+        const RayResult r = marchRayLinear(lattice(0.25, 0.5), WholeRay(kLength), density, source, ExactZeta{},
+                                           medium());
+        // 1 - Psi to second order is exact to rounding at these depths.
+        const double x = rho * kLength, nearWeight = x * (0.5 - x / 6.0);
+        const double C = 1.0 * nearWeight + 2.0 * (-std::expm1(-x) - nearWeight);
+        EXPECT_NEAR(r.C[0] / C, 1.0, kExactTolerance) << "rho " << rho;
+    }
+}
+
 } // namespace
 } // namespace zeta
