@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Plot a `zeta study` CSV: RMSE against median render time, log-log.
+"""Plot a `zeta study` CSV: RMSE against median render time, log-log (--mode=study), or
+the error achieved against the error requested of renderToTolerance (--mode=tolerance).
 
 One colour per rule and one line per rule and opacity mode (solid: table, dashed: exact
 exp), through its steps from coarse to fine; runs alone in their group (other table sizes
@@ -7,6 +8,10 @@ at the finest step, the step-free exact rule) are single markers. The Pareto fro
 CSV's pareto column) is a black staircase through ringed points.
 
     python3 tools/plot_study.py study.csv study.png [--title=TEXT]
+    python3 tools/plot_study.py tolerance.csv tolerance.png --mode=tolerance [--title=TEXT]
+
+In tolerance mode: the true and the estimated max error against the requested tolerance,
+log-log, with the line y = x (below it: the tolerance is met).
 
 Exit status: 0 written, 2 bad arguments or CSV, 3 matplotlib is not installed
 (Debian: apt-get install python3-matplotlib). Without matplotlib it retries under Debian's
@@ -34,6 +39,10 @@ FALLBACK_ERROR_FLOOR = 1e-12
 FIGURE_INCHES = (11.0, 6.0)
 DPI = 120
 REQUIRED_COLUMNS = ("rule", "zeta", "table_size", "step_voxels", "median_seconds", "rmse", "pareto")
+TOLERANCE_COLUMNS = ("tolerance", "step_voxels", "estimated_max_error", "max_error")
+MODE_STUDY = "study"
+MODE_TOLERANCE = "tolerance"
+TOLERANCE_FIGURE_INCHES = (7.0, 6.0)
 
 RULE_COLOURS = {"riemann": "tab:blue", "max": "tab:orange", "linear": "tab:green", "exact": "tab:red"}
 OTHER_COLOUR = "tab:gray"
@@ -79,6 +88,57 @@ def read_rows(path):
     if not rows:
         raise ValueError("%s: no runs" % path)
     return rows
+
+
+def read_tolerance_rows(path):
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in TOLERANCE_COLUMNS if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError("%s: missing columns %s" % (path, ", ".join(missing)))
+        rows = []
+        for row in reader:
+            rows.append({"requested": float(row["tolerance"]), "step_voxels": row["step_voxels"],
+                         "estimated": float(row["estimated_max_error"]), "true": float(row["max_error"])})
+    if not rows:
+        raise ValueError("%s: no tolerances" % path)
+    return sorted(rows, key=lambda r: r["requested"])
+
+
+def plot_tolerance(plt, rows, title, path):
+    """True and estimated max error against the requested tolerance, log-log, with y = x."""
+    errors = [r[k] for r in rows for k in ("estimated", "true")]
+    positive = [e for e in errors if e > 0.0]
+    floor = min(positive) * ZERO_ERROR_FACTOR if positive else FALLBACK_ERROR_FLOOR
+
+    def shown(e):
+        return e if e > 0.0 else floor
+
+    fig, ax = plt.subplots(figsize=TOLERANCE_FIGURE_INCHES)
+    xs = [r["requested"] for r in rows]
+    ax.plot(xs, [shown(r["true"]) for r in rows], "-o", color="tab:blue", label="true max error (vs reference)")
+    ax.plot(xs, [shown(r["estimated"]) for r in rows], "--s", color="tab:orange", label="estimated max error")
+    for r in rows:  # to read the chosen steps off the plot
+        ax.annotate("step " + step_label(r["step_voxels"]), (r["requested"], shown(r["true"])),
+                    textcoords="offset points", xytext=(4, -10), fontsize=7, color="tab:blue")
+    lo = min(xs + positive)
+    hi = max(xs + positive)
+    ax.plot([lo, hi], [lo, hi], "k:", linewidth=0.8, label="y = x (requested)")
+    for r in rows:
+        for key, colour in (("true", "tab:blue"), ("estimated", "tab:orange")):
+            if r[key] <= 0.0:
+                ax.plot(r["requested"], floor, "v", color=colour, markersize=9)
+    if len(positive) < len(errors):
+        ax.plot([], [], "kv", label="error 0 (drawn at %.0e)" % floor)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("requested tolerance (max per-channel error)")
+    ax.set_ylabel("achieved max per-channel error")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, format="png", dpi=DPI, bbox_inches="tight")
 
 
 def rerun_with_system_python():
@@ -142,11 +202,14 @@ def plot(plt, rows, title, path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description="Plot a zeta study CSV (RMSE against time, log-log).")
+    parser = argparse.ArgumentParser(description="Plot a zeta study CSV (log-log).")
     parser.add_argument("csv")
     parser.add_argument("png", help="output image (always PNG, whatever its name)")
     parser.add_argument("--title", default="zeta study")
+    parser.add_argument("--mode", choices=(MODE_STUDY, MODE_TOLERANCE), default=MODE_STUDY,
+                        help="study: RMSE against time; tolerance: achieved against requested error")
     args = parser.parse_args()
+    read, draw = (read_rows, plot) if args.mode == MODE_STUDY else (read_tolerance_rows, plot_tolerance)
 
     try:
         import matplotlib
@@ -159,12 +222,12 @@ def main():
         return EXIT_NO_MATPLOTLIB
 
     try:
-        rows = read_rows(args.csv)
+        rows = read(args.csv)
     except (OSError, ValueError, KeyError) as e:
         print("plot_study.py: %s" % e, file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        plot(plt, rows, args.title, args.png)
+        draw(plt, rows, args.title, args.png)
     except OSError as e:
         print("plot_study.py: %s: %s" % (args.png, e), file=sys.stderr)
         return EXIT_BAD_INPUT

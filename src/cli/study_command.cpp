@@ -43,7 +43,7 @@ const std::string kPython = "python3";
 /// Option values as typed; parsed strictly after CLI11 has split the command line.
 struct StudyArgs {
     SceneArgs scene;
-    std::string out, repeats, steps;
+    std::string out, repeats, steps, tolerances;
 };
 
 std::string
@@ -70,6 +70,7 @@ toPlan(const StudyArgs& a)
     constexpr int kAnyInt = std::numeric_limits<int>::max();  // the range is validate()'s job
     if (!a.repeats.empty()) plan.repeats = parseInt("--repeats", a.repeats, std::numeric_limits<int>::min(), kAnyInt);
     if (!a.steps.empty()) plan.stepsVoxels = parseNumberList("--steps", a.steps);
+    if (!a.tolerances.empty()) plan.tolerances = parseNumberList("--tolerances", a.tolerances);
     validate(plan);
     return plan;
 }
@@ -83,15 +84,14 @@ checkOutFolder(const std::string& dir)
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": is a file, not a folder");
 }
 
-/// Creates --out if missing and checks that both outputs can be written into it.
+/// Creates --out if missing and checks that every output can be written into it.
 void
-prepareOutFolder(const std::string& dir, const std::string& csv, const std::string& png)
+prepareOutFolder(const std::string& dir, const std::vector<std::string>& outputs)
 {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw InputError("--out " + dir + ": cannot create the folder: " + ec.message());
-    checkWritable(csv);
-    checkWritable(png);
+    for (const std::string& path : outputs) checkWritable(path);
 }
 
 /// Thrown inside the atomic write of the plot when the script did not make one.
@@ -100,12 +100,17 @@ struct PlotFailure {
     bool missingPackage = false;  ///< python3 or matplotlib is not installed
 };
 
-/// @brief Runs `python3 tools/plot_study.py CSV OUT --title=TITLE` (no shell) and waits.
+/// What tools/plot_study.py draws (its --mode): study.csv's RMSE against time, or
+/// tolerance.csv's achieved error against requested tolerance.
+const std::string kPlotModeStudy = "study";
+const std::string kPlotModeTolerance = "tolerance";
+
+/// @brief Runs `python3 tools/plot_study.py CSV OUT --title=TITLE --mode=MODE` (no shell) and waits.
 /// @return its exit status, kExitCommandNotFound if python3 could not be started.
 int
-runPlotScript(const std::string& csv, const std::string& out, const std::string& title)
+runPlotScript(const std::string& csv, const std::string& out, const std::string& title, const std::string& mode)
 {
-    std::vector<std::string> args{kPython, kPlotScript, csv, out, "--title=" + title};
+    std::vector<std::string> args{kPython, kPlotScript, csv, out, "--title=" + title, "--mode=" + mode};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -118,16 +123,16 @@ runPlotScript(const std::string& csv, const std::string& out, const std::string&
     return WIFEXITED(status) ? WEXITSTATUS(status) : kExitSignalBase + WTERMSIG(status);
 }
 
-/// @brief Draws study.png from study.csv with tools/plot_study.py, atomically.
+/// @brief Draws @a png from @a csv with tools/plot_study.py in @a mode, atomically.
 /// @return false (after a warning on stderr) if no plot could be drawn.
 bool
-plot(const std::string& csv, const std::string& png, const std::string& title)
+plot(const std::string& csv, const std::string& png, const std::string& title, const std::string& mode)
 {
     try {
         writeAtomically(png, [&](const std::string& tmp) {
             std::error_code ec;
             if (!fs::is_regular_file(kPlotScript, ec)) throw PlotFailure{kPlotScript + " is missing"};
-            const int status = runPlotScript(csv, tmp, title);
+            const int status = runPlotScript(csv, tmp, title, mode);
             if (status == kExitCommandNotFound) throw PlotFailure{kPython + " is not installed", true};
             if (status == kPlotExitNoMatplotlib) throw PlotFailure{kPython + " cannot import matplotlib", true};
             if (status != 0) throw PlotFailure{kPlotScript + " failed with exit status " + std::to_string(status)};
@@ -162,9 +167,11 @@ run(const StudyArgs& a)
     checkOutFolder(a.out);
     const std::string csv = (fs::path(a.out) / "study.csv").string();
     const std::string png = (fs::path(a.out) / "study.png").string();
+    const std::string toleranceCsvPath = (fs::path(a.out) / "tolerance.csv").string();
+    const std::string tolerancePng = (fs::path(a.out) / "tolerance.png").string();
 
     const DensityVolume volume = loadSceneVolume(a.scene);
-    prepareOutFolder(a.out, csv, png);
+    prepareOutFolder(a.out, {csv, png, toleranceCsvPath, tolerancePng});
 
     StudyResult result;
     {
@@ -177,17 +184,23 @@ run(const StudyArgs& a)
                   << result.reference.lastChange << "\n";
     }
     writeStudyCsv(result, csv);
+    writeToleranceCsv(result, toleranceCsvPath);
     const std::string sampler = scene.sampler == SamplerKind::Nearest ? "nearest" : "trilinear";
     const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
-    const bool plotted = plot(csv, png, volume.label() + ", " + size + ", " + sampler);
+    const std::string title = volume.label() + ", " + size + ", " + sampler;
+    const bool plotted = plot(csv, png, title, kPlotModeStudy);
+    const bool plottedTolerance = plot(toleranceCsvPath, tolerancePng, title, kPlotModeTolerance);
 
     std::cout << "zeta study: " << volume.label() << ", " << size << ", " << sampler << " sampler, "
               << (plan.repeats == 1 ? "one render a run" : "median of " + std::to_string(plan.repeats) + " renders a run")
               << "\n";
     printReference(result.reference);
     std::cout << "\n" << studyMarkdown(result) << "\n";
+    std::cout << "renderToTolerance: riemann rule, table, from a step of 1 voxel\n\n"
+              << toleranceMarkdown(result) << "\n";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "zeta: wrote " << csv << (plotted ? " " + png : "") << " (" << result.rows.size() << " runs, "
+    std::cout << "zeta: wrote " << csv << (plotted ? " " + png : "") << " " << toleranceCsvPath
+              << (plottedTolerance ? " " + tolerancePng : "") << " (" << result.rows.size() << " runs, "
               << std::fixed << std::setprecision(1) << seconds << " s)\n";
 }
 
@@ -200,12 +213,20 @@ addStudyCommand(CLI::App& app)
     CLI::App* cmd = app.add_subcommand(
         "study", "What accuracy costs in time: every rule, step and opacity mode, timed and compared with the reference");
     addSceneOptions(cmd, args->scene, studyDefaults());
-    cmd->add_option("--out", args->out, "Folder for study.csv and study.png (created if missing)")->required();
+    cmd->add_option("--out", args->out,
+                    "Folder for study.csv, study.png, tolerance.csv and tolerance.png (created if missing)")
+        ->required();
     std::string steps;
     for (double step : StudyPlan{}.stepsVoxels) steps += (steps.empty() ? "" : ",") + formatNumber(step);
     cmd->add_option("--steps", args->steps, "Steps to sweep, in voxels, comma-separated (default " + steps + ")");
     cmd->add_option("--repeats", args->repeats,
                     "Renders timed per run; the median is kept (default " + std::to_string(StudyPlan{}.repeats) + ")");
+    std::string tolerances;
+    for (double tolerance : StudyPlan{}.tolerances) {
+        tolerances += (tolerances.empty() ? "" : ",") + formatNumber(tolerance);
+    }
+    cmd->add_option("--tolerances", args->tolerances,
+                    "Tolerances (max per-channel error) to render to, comma-separated (default " + tolerances + ")");
     return [args] { run(*args); };
 }
 

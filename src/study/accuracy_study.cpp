@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "render/atomic_file.h"
+#include "render/error_estimate.h"
 #include "render/image_difference.h"
 
 #include <algorithm>
@@ -33,6 +34,10 @@ constexpr double kExactRuleCellsPerVoxel = 2.0;
 /// converge sooner), so it costs about kReferenceCostInRenders renders at that step.
 constexpr double kReferenceCostInRenders = 2.0;
 constexpr double kReferenceStepEstimate = 1.0 / 512.0;
+/// For the progress estimate only: renders of one sample per voxel one renderToTolerance() costs.
+constexpr double kToleranceCostInRenders = 16.0;
+/// The step, in voxels, renderToTolerance() starts each tolerance of the sweep from.
+constexpr double kToleranceStartStep = 1.0;
 
 using Clock = std::chrono::steady_clock;
 
@@ -146,6 +151,12 @@ validate(const StudyPlan& plan)
     if (plan.repeats < 1 || plan.repeats > kMaxRepeats) {
         throw InputError("--repeats " + std::to_string(plan.repeats) + ": must be 1 to " + std::to_string(kMaxRepeats));
     }
+    if (plan.tolerances.empty()) throw InputError("--tolerances: give at least one tolerance");
+    for (double tolerance : plan.tolerances) {
+        if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
+            throw InputError("--tolerances: " + general(tolerance, kStepDigits) + " is not a tolerance > 0");
+        }
+    }
 }
 
 std::vector<StudyRow>
@@ -187,6 +198,10 @@ runStudy(const DensityVolume& volume, const RenderSettings& scene, const StudyPl
         validate(settings.back());
         total += plan.repeats * costOf(row);
     }
+    const StudyRow toleranceRun{Quadrature::Riemann, ZetaMode::Table, RenderSettings{}.tableSize, kToleranceStartStep};
+    const RenderSettings toleranceSettings = settingsFor(scene, toleranceRun);
+    validate(toleranceSettings);
+    total += kToleranceCostInRenders * plan.tolerances.size();
     WorkMeter meter(total, progress);
 
     const auto t0 = Clock::now();
@@ -213,6 +228,16 @@ runStudy(const DensityVolume& volume, const RenderSettings& scene, const StudyPl
     }
     for (std::size_t k = 0; k < result.rows.size(); ++k) result.rows[k].medianSeconds = median(seconds[k]);
     markParetoFront(result.rows);
+
+    for (double tolerance : plan.tolerances) {
+        const auto start = Clock::now();
+        const EstimatedRender e =
+            renderToTolerance(volume, toleranceSettings, tolerance, meter.next(kToleranceCostInRenders));
+        const double elapsed = secondsSince(start);
+        meter.finish(kToleranceCostInRenders);
+        const ImageDifference d = compareImages(e.render.image, reference.render.image);
+        result.tolerance.push_back({tolerance, e.stepVoxels, e.maxError, d.maxAbs, d.rms, elapsed, e.renders});
+    }
     return result;
 }
 
@@ -245,16 +270,26 @@ studyCsv(const StudyResult& result)
     return os.str();
 }
 
+namespace {
+
+/// @a text written atomically to @a path.
 void
-writeStudyCsv(const StudyResult& result, const std::string& path)
+writeTextFile(const std::string& text, const std::string& path)
 {
-    const std::string text = studyCsv(result);
     writeAtomically(path, [&text, &path](const std::string& tmp) {
         std::ofstream out(tmp, std::ios::binary);
         out << text;
         out.close();
         if (!out) throw InputError(path + ": cannot write");
     });
+}
+
+} // namespace
+
+void
+writeStudyCsv(const StudyResult& result, const std::string& path)
+{
+    writeTextFile(studyCsv(result), path);
 }
 
 std::string
@@ -269,6 +304,40 @@ studyMarkdown(const StudyResult& result)
            << r.samples << " | " << general(r.medianSeconds, kTableTimeDigits) << " | "
            << scientific(r.rmse, kTableErrorDecimals) << " | " << scientific(r.maxError, kTableErrorDecimals) << " | "
            << (r.pareto ? "yes" : "") << " |\n";
+    }
+    return os.str();
+}
+
+std::string
+toleranceCsv(const StudyResult& result)
+{
+    std::ostringstream os;
+    os << kToleranceCsvHeader << "\n";
+    for (const ToleranceRow& r : result.tolerance) {
+        os << general(r.requested, kCsvDigits) << "," << general(r.stepVoxels, kStepDigits) << ","
+           << general(r.estimatedMaxError, kCsvDigits) << "," << general(r.maxError, kCsvDigits) << ","
+           << general(r.rmse, kCsvDigits) << "," << general(r.seconds, kCsvDigits) << "," << r.renders << "\n";
+    }
+    return os.str();
+}
+
+void
+writeToleranceCsv(const StudyResult& result, const std::string& path)
+{
+    writeTextFile(toleranceCsv(result), path);
+}
+
+std::string
+toleranceMarkdown(const StudyResult& result)
+{
+    std::ostringstream os;
+    os << "| tolerance | step (voxels) | estimated max error | max error | RMSE | time (s) | renders |\n"
+       << "|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const ToleranceRow& r : result.tolerance) {
+        os << "| " << scientific(r.requested, kTableErrorDecimals) << " | " << stepText(r.stepVoxels) << " | "
+           << scientific(r.estimatedMaxError, kTableErrorDecimals) << " | " << scientific(r.maxError, kTableErrorDecimals)
+           << " | " << scientific(r.rmse, kTableErrorDecimals) << " | " << general(r.seconds, kTableTimeDigits) << " | "
+           << r.renders << " |\n";
     }
     return os.str();
 }

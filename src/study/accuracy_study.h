@@ -30,6 +30,9 @@ struct StudyPlan {
     std::vector<int> finestStepTableSizes{8, 64, 512};
     /// Renders timed per run; the median is kept.
     int repeats = 3;
+    /// Tolerances (max per-channel error, in image units) asked of renderToTolerance() with
+    /// riemann, table, starting at a step of 1 voxel: the error achieved against the error requested.
+    std::vector<double> tolerances{1e-2, 1e-3, 1e-4, 1e-5};
 };
 
 /// @brief One run of a study: what was rendered, what it cost, how far it is from the reference.
@@ -54,13 +57,26 @@ struct StudyReference {
     double seconds = 0.0;     ///< wall time of renderReference()
 };
 
+/// @brief One render to a tolerance: what was asked, what renderToTolerance() chose, what it achieved.
+struct ToleranceRow {
+    double requested = 0.0;          ///< tolerance asked for: max per-channel error (image units)
+    double stepVoxels = 0.0;         ///< step it chose, in voxels
+    double estimatedMaxError = 0.0;  ///< its own Richardson estimate of the max per-channel error
+    double maxError = 0.0;           ///< largest |difference| from the reference over every channel of every pixel
+    double rmse = 0.0;               ///< RMS difference from the reference over every channel of every pixel
+    double seconds = 0.0;            ///< wall time of the whole renderToTolerance() call
+    int renders = 0;                 ///< renders it took
+};
+
 struct StudyResult {
     std::vector<StudyRow> rows;
+    std::vector<ToleranceRow> tolerance;  ///< one a StudyPlan::tolerances entry, in its order
     StudyReference reference;
     int repeats = 0;
 };
 
-/// @brief Throws InputError naming the first impossible part of @a plan (`--steps`, `--repeats`).
+/// @brief Throws InputError naming the first impossible part of @a plan (`--steps`, `--repeats`,
+/// `--tolerances`).
 void validate(const StudyPlan& plan);
 
 /// @brief The runs @a plan makes with @a sampler, in order, with only rule, zeta, table size
@@ -68,7 +84,8 @@ void validate(const StudyPlan& plan);
 std::vector<StudyRow> plannedRuns(const StudyPlan& plan, SamplerKind sampler);
 
 /// @brief Render the reference, then each planned run @a plan.repeats times, round robin
-/// (every run once, then every run again), keeping the median time and the first image's errors.
+/// (every run once, then every run again), keeping the median time and the first image's errors;
+/// then renderToTolerance() once at each of @a plan.tolerances (riemann, table, from a 1 voxel step).
 /// @param scene everything but the rule, step and opacity mode: volume model, camera,
 ///        image size, sampler, threads (its quadrature, zeta, tableSize and stepVoxels are
 ///        replaced run by run).
@@ -94,6 +111,21 @@ void writeStudyCsv(const StudyResult& result, const std::string& path);
 
 /// @brief The rows as a Markdown table (steps as in stepText(), times in seconds).
 std::string studyMarkdown(const StudyResult& result);
+
+/// The header line of toleranceCsv(), without the newline: the tolerance and errors in image
+/// units, the step in voxels, the time in seconds.
+inline constexpr const char* kToleranceCsvHeader =
+    "tolerance,step_voxels,estimated_max_error,max_error,rmse,seconds,renders";
+
+/// @brief One line a StudyResult::tolerance row under kToleranceCsvHeader.
+std::string toleranceCsv(const StudyResult& result);
+
+/// @brief toleranceCsv() written atomically to @a path.
+/// @throw InputError naming the file if it cannot be written.
+void writeToleranceCsv(const StudyResult& result, const std::string& path);
+
+/// @brief The tolerance rows as a Markdown table (steps as in stepText(), times in seconds).
+std::string toleranceMarkdown(const StudyResult& result);
 
 /// A step in voxels as the study prints it: "2", "1", "1/8" (a whole fraction), "0.3"; "-" for no step (0).
 std::string stepText(double stepVoxels);

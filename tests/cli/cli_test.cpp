@@ -864,13 +864,14 @@ TEST_F(Cli, DiffRefusesMissingAndMismatchedImages)
 // ---------------------------------------------------------------------------------------
 // zeta study: every rule, step and opacity mode timed and compared with the reference
 
-/// `study INPUT --out DIR --res 16x12 --steps 1,0.5 --repeats 1 EXTRA...` (without the defaults
-/// EXTRA sets): a study of a few seconds.
+/// `study INPUT --out DIR --res 16x12 --steps 1,0.5 --repeats 1 --tolerances 1e-2,1e-3 EXTRA...`
+/// (without the defaults EXTRA sets): a study of a few seconds.
 std::vector<std::string>
 tinyStudy(const std::string& input, const std::string& out, const std::vector<std::string>& extra = {})
 {
     std::vector<std::string> args{"study", input, "--out", out};
-    for (const auto& [option, value] : {std::pair{"--res", "16x12"}, {"--steps", "1,0.5"}, {"--repeats", "1"}}) {
+    for (const auto& [option, value] : {std::pair{"--res", "16x12"}, {"--steps", "1,0.5"}, {"--repeats", "1"},
+                                        {"--tolerances", "1e-2,1e-3"}}) {
         if (std::find(extra.begin(), extra.end(), option) != extra.end()) continue;
         args.push_back(option);
         args.push_back(value);
@@ -881,6 +882,8 @@ tinyStudy(const std::string& input, const std::string& out, const std::vector<st
 
 /// Runs of a trilinear study with two steps: 3 rules x (2 steps x 2 opacity modes + the other table sizes).
 const std::size_t kTinyStudyRuns = 3 * (2 * 2 + StudyPlan{}.finestStepTableSizes.size());
+/// Tolerances tinyStudy() asks for.
+constexpr std::size_t kTinyStudyTolerances = 2;
 
 TEST_F(Cli, StudyWritesCsvTableAndPlot)
 {
@@ -897,17 +900,27 @@ TEST_F(Cli, StudyWritesCsvTableAndPlot)
     EXPECT_NE(r.out.find("| rule | zeta | table | step (voxels) |"), std::string::npos) << r;
     EXPECT_GE(std::count(r.out.begin(), r.out.end(), '\n'), std::ptrdiff_t(kTinyStudyRuns + 2)) << "a table row a run\n" << r;
 
-    // The plot needs python3 with matplotlib; without it the CSV still comes, with a warning.
-    const std::string png = dir + "/study.png";
-    if (fs::exists(png)) {
-        const std::vector<char> bytes = readBytes(png);
-        ASSERT_GT(bytes.size(), kPngSignature.size());
-        for (std::size_t k = 0; k < kPngSignature.size(); ++k) EXPECT_EQ(std::uint8_t(bytes[k]), kPngSignature[k]);
-        EXPECT_EQ(r.err.find("no plot"), std::string::npos) << r;
-    } else {
-        EXPECT_NE(r.err.find("zeta: warning: no plot:"), std::string::npos) << r;
-        EXPECT_NE(r.err.find("install python3-matplotlib"), std::string::npos)
-            << "only a missing python3 or matplotlib may leave out the plot\n" << r;
+    std::ifstream toleranceIn(dir + "/tolerance.csv");
+    std::vector<std::string> toleranceLines;
+    for (std::string l; std::getline(toleranceIn, l);) toleranceLines.push_back(l);
+    ASSERT_EQ(toleranceLines.size(), kTinyStudyTolerances + 1) << r;
+    EXPECT_EQ(toleranceLines[0], "tolerance,step_voxels,estimated_max_error,max_error,rmse,seconds,renders");
+    EXPECT_EQ(toleranceLines[1].rfind("0.01,", 0), 0u) << toleranceLines[1];
+    EXPECT_EQ(toleranceLines[2].rfind("0.001,", 0), 0u) << toleranceLines[2];
+    EXPECT_NE(r.out.find("| tolerance | step (voxels) | estimated max error |"), std::string::npos) << r;
+
+    // The plots need python3 with matplotlib; without it the CSVs still come, with a warning.
+    for (const std::string& png : {dir + "/study.png", dir + "/tolerance.png"}) {
+        if (fs::exists(png)) {
+            const std::vector<char> bytes = readBytes(png);
+            ASSERT_GT(bytes.size(), kPngSignature.size());
+            for (std::size_t k = 0; k < kPngSignature.size(); ++k) EXPECT_EQ(std::uint8_t(bytes[k]), kPngSignature[k]);
+            EXPECT_EQ(r.err.find("no plot"), std::string::npos) << r;
+        } else {
+            EXPECT_NE(r.err.find("zeta: warning: no plot:"), std::string::npos) << r;
+            EXPECT_NE(r.err.find("install python3-matplotlib"), std::string::npos)
+                << "only a missing python3 or matplotlib may leave out the plot\n" << r;
+        }
     }
     EXPECT_EQ(tempFilesIn(dir), std::vector<std::string>{});
 }
@@ -930,6 +943,7 @@ TEST_F(Cli, StudyRefusesBadOptionsAndWritesNothing)
     expectRefusal(runZeta(tinyStudy(in, dir, {"--repeats", "0"})), "--repeats 0");
     expectRefusal(runZeta(tinyStudy(in, dir, {"--steps", "1,x"})), "--steps '1,x'");
     expectRefusal(runZeta(tinyStudy(in, dir, {"--steps", "0.5,0"})), "--steps: 0 is not a step");
+    expectRefusal(runZeta(tinyStudy(in, dir, {"--tolerances", "1e-3,-1"})), "--tolerances: -1 is not a tolerance");
     expectRefusal(runZeta(tinyStudy(in, dir, {"--res", "0x12"})), "--res");
     expectRefusal(runZeta(tinyStudy(in, dir, {"--quadrature", "max"})), "--quadrature");
     expectRefusal(runZeta(tinyStudy(inDir() + "/missing.vdb", dir)), "missing.vdb");
@@ -946,7 +960,7 @@ TEST_F(Cli, StudyHelpListsSceneAndStudyOptions)
 {
     const RunResult r = runZeta({"study", "--help"});
     expectSuccess(r);
-    for (const char* option : {"--out", "--repeats", "--steps", "--res", "--eye", "--lookat", "--up", "--fov", "--ortho",
+    for (const char* option : {"--out", "--repeats", "--steps", "--tolerances", "--res", "--eye", "--lookat", "--up", "--fov", "--ortho",
                                "--extinction", "--emission", "--background", "--sampler", "--grid", "--threads",
                                "--from-level-set", "--sanitize", "320x240"}) {
         EXPECT_NE(r.out.find(option), std::string::npos) << "help lacks " << option << "\n" << r;

@@ -17,9 +17,14 @@
 namespace zeta {
 namespace {
 
-/// A tiny study: 16x12 pixels, two steps, one render a run.
+/// A tiny study: 16x12 pixels, two steps, two tolerances, one render a run.
 constexpr int kWidth = 16, kHeight = 12;
 const std::vector<double> kSteps{1.0, 0.5};
+/// Tolerances (max per-channel error, image units) of the tiny study's renderToTolerance() sweep.
+const std::vector<double> kTolerances{1e-2, 1e-3};
+/// The true max error may exceed the requested tolerance by this factor (the estimate is
+/// Richardson's, not a bound).
+constexpr double kTrueErrorSlack = 2.0;
 /// Point-sample rules (riemann, max, linear) and opacity modes (table, exact) a study sweeps.
 constexpr int kSteppedRules = 3, kZetaModes = 2;
 /// Thin enough that the sphere is not opaque, so the steps' errors show everywhere.
@@ -33,6 +38,7 @@ tinyPlan()
 {
     StudyPlan plan;
     plan.stepsVoxels = kSteps;
+    plan.tolerances = kTolerances;
     plan.repeats = 1;
     return plan;
 }
@@ -209,6 +215,31 @@ TEST(AccuracyStudy, MarkdownHasARowARun)
     EXPECT_NE(md.find("| 1/2 |"), std::string::npos) << "steps below a voxel read as fractions\n" << md;
 }
 
+TEST(AccuracyStudy, ToleranceSweepMeetsWhatItIsAskedFor)
+{
+    const StudyResult result = runStudy(sphere(), tinyScene(SamplerKind::Trilinear), tinyPlan());
+    ASSERT_EQ(result.tolerance.size(), kTolerances.size());
+    for (std::size_t k = 0; k < kTolerances.size(); ++k) {
+        const ToleranceRow& r = result.tolerance[k];
+        EXPECT_EQ(r.requested, kTolerances[k]);
+        EXPECT_GT(r.stepVoxels, 0.0);
+        EXPECT_GT(r.renders, 0);
+        EXPECT_GT(r.seconds, 0.0);
+        EXPECT_LE(r.estimatedMaxError, r.requested) << "tolerance " << r.requested;
+        EXPECT_LE(r.maxError, kTrueErrorSlack * r.requested) << "tolerance " << r.requested;
+        EXPECT_GE(r.maxError, r.rmse);
+    }
+
+    const std::string path = test::scratchFolder() + "/tolerance.csv";
+    writeToleranceCsv(result, path);
+    const std::vector<std::string> lines = readLines(path);
+    ASSERT_EQ(lines.size(), kTolerances.size() + 1);
+    EXPECT_EQ(lines[0], kToleranceCsvHeader);
+    EXPECT_EQ(lines[1].rfind("0.01,", 0), 0u) << lines[1];
+    const std::string md = toleranceMarkdown(result);
+    EXPECT_EQ(std::size_t(std::count(md.begin(), md.end(), '\n')), kTolerances.size() + 2) << md;
+}
+
 TEST(AccuracyStudy, BadPlansAreRefusedBeforeRendering)
 {
     StudyPlan plan = tinyPlan();
@@ -221,6 +252,14 @@ TEST(AccuracyStudy, BadPlansAreRefusedBeforeRendering)
         plan = tinyPlan();
         plan.stepsVoxels.push_back(step);
         EXPECT_THROW(validate(plan), InputError) << step;
+    }
+    plan = tinyPlan();
+    plan.tolerances.clear();
+    EXPECT_THROW(validate(plan), InputError);
+    for (const double tolerance : {0.0, -1e-3, std::numeric_limits<double>::quiet_NaN()}) {
+        plan = tinyPlan();
+        plan.tolerances.push_back(tolerance);
+        EXPECT_THROW(validate(plan), InputError) << tolerance;
     }
     plan = tinyPlan();
     plan.finestStepTableSizes = {0};
