@@ -53,8 +53,11 @@ writeAtomically(const std::string& path, const std::function<void(const std::str
 {
     static std::atomic<unsigned> counter{0};
     const fs::path target(path);
-    const fs::path tmp = folderOf(path) / ("." + target.filename().string() + ".zeta-tmp-" +
-                                           std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+    std::string name(".");
+    name += target.filename().string();
+    name += ".zeta-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    const fs::path tmp = folderOf(path) / name;
     try {
         write(tmp.string());
         syncFile(tmp.string());
