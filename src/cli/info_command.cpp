@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "vdb/density_volume.h"
 #include "vdb/grid_catalog.h"
 
 #include <iostream>
@@ -77,13 +78,7 @@ printGrid(const zeta::CatalogEntry& e, const openvdb::GridBase& g)
     std::cout << "  active voxels " << g.activeVoxelCount() << "\n";
     std::cout << "  index bbox    " << box(active) << "\n";
     if (!active.empty()) {
-        openvdb::BBoxd world;
-        for (int c = 0; c < 8; ++c) {
-            const openvdb::Vec3d p((c & 1) ? active.max().x() : active.min().x(),
-                                   (c & 2) ? active.max().y() : active.min().y(),
-                                   (c & 4) ? active.max().z() : active.min().z());
-            world.expand(g.transform().indexToWorld(p));
-        }
+        const openvdb::BBoxd world = zeta::worldBoxOf(active, g.transform());
         std::cout << "  world bbox    " << vec(world.min()) << " -> " << vec(world.max()) << "\n";
     }
     if (auto f = openvdb::gridConstPtrCast<openvdb::FloatGrid>(g.copyGrid())) {

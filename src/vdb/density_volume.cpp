@@ -88,17 +88,22 @@ DensityVolume::prepare(BadVoxelPolicy policy)
 }
 
 openvdb::BBoxd
-DensityVolume::worldBounds() const
+worldBoxOf(const openvdb::CoordBBox& voxels, const openvdb::math::Transform& transform)
 {
     openvdb::BBoxd world;
-    if (mValueVoxels.empty()) return world;
-    // Corners of the continuous box the voxel values span (voxel centres at integers).
-    const openvdb::Vec3d lo = mValueVoxels.min().asVec3d(), hi = mValueVoxels.max().asVec3d();
+    if (voxels.empty()) return world;
+    const openvdb::Vec3d lo = voxels.min().asVec3d(), hi = voxels.max().asVec3d();
     for (int c = 0; c < 8; ++c) {
         const openvdb::Vec3d p((c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2]);
-        world.expand(mGrid->transform().indexToWorld(p));
+        world.expand(transform.indexToWorld(p));
     }
     return world;
+}
+
+openvdb::BBoxd
+DensityVolume::worldBounds() const
+{
+    return worldBoxOf(mValueVoxels, mGrid->transform());
 }
 
 double

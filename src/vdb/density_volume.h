@@ -10,6 +10,10 @@
 
 namespace zeta {
 
+/// @brief The world-space box around an inclusive index box of voxel centres (its eight
+/// corners through @a transform). Empty for an empty box.
+openvdb::BBoxd worldBoxOf(const openvdb::CoordBBox& voxels, const openvdb::math::Transform& transform);
+
 /// @brief One scalar grid chosen from a file (or handed over in memory), converted to
 /// float and checked for voxels a fog volume cannot hold.
 /// @details All boxes are in the grid's index space; the transform maps index to world.
