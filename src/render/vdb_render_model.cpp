@@ -60,6 +60,9 @@ struct Medium {
     Vec3d albedo;      ///< lightColor·σs/(σs + σa)
     double gain, cutoff, step, shadowStep;
     int cacheSpacing;  ///< shadow cache node spacing, voxels (a power of two)
+    /// Grey extinction only: the shadow depth past which vdb_render stops a shadow ray, where
+    /// 3 exp(2 extinction depth) < cutoff (infinite for cutoff 0).
+    double opaqueShadowDepth;
     /// vdb_render's world shadow ray (eye 0, unit light direction, default times) mapped to
     /// index space once; the map is linear, so only the eye changes from sample to sample.
     Ray shadowRay;
@@ -83,10 +86,12 @@ constexpr float kShadowMiss = std::numeric_limits<float>::quiet_NaN();
 /// span lists reused per ray.
 struct Tracer {
     Intersector primary, shadow;
-    /// Shadow rays' spans from the leaf bitmap when it could be built (else the intersector).
+    /// The leaf bitmap when it could be built: primary rays' spans and shadow samples' blocks
+    /// (else the intersector's spans).
     const LeafOccupancy* occupancy;
     BrickVoxels density;
     std::optional<LazyVoxelCache::Reader> cache;
+    Ray primaryRay;  ///< the camera ray in index space, clipped to the bbox
     std::vector<Ray::TimeSpan> primarySpans, shadowSpans;
     RenderStats stats;
     std::uint64_t cachedVoxels = 0;  ///< shadow rays cast to fill the cache
@@ -98,17 +103,63 @@ struct Tracer {
         if (shadowCache) cache.emplace(*shadowCache);
     }
 
-    /// Trilinear density at index point @a p: BoxSampler's arithmetic, in float, on a stencil
-    /// read from the bricks, so the value is GridSampler::wsSample's bit for bit.
-    double sample(const Vec3d& p)
+    /// Trilinear density at index point @a p, whose cell is @a ijk (floor of p): BoxSampler's
+    /// arithmetic, in float, on a stencil read from the bricks, so the value is
+    /// GridSampler::wsSample's bit for bit.
+    double sample(const openvdb::Coord& ijk, const Vec3d& p)
     {
-        // local_util::floorVec3's int(std::floor(x)) per axis, by the cheaper floorToInt.
-        const openvdb::Vec3i ijk(floorToInt(p[0]), floorToInt(p[1]), floorToInt(p[2]));
-        const Vec3d uvw = p - ijk;
+        const Vec3d uvw = p - ijk.asVec3d();
         float v[8];
-        density.stencil(openvdb::Coord(ijk), v);
+        density.stencil(ijk, v);
         float data[2][2][2] = {{{v[0], v[4]}, {v[2], v[6]}}, {{v[1], v[5]}, {v[3], v[7]}}};
         return openvdb::tools::BoxSampler::trilinearInterpolation(data, uvw);
+    }
+
+    /// local_util::floorVec3's int(std::floor(x)) per axis, by the cheaper floorToInt.
+    static openvdb::Coord cellOf(const Vec3d& p)
+    {
+        return openvdb::Coord(floorToInt(p[0]), floorToInt(p[1]), floorToInt(p[2]));
+    }
+
+    double sample(const Vec3d& p) { return sample(cellOf(p), p); }
+
+    /// @brief Call @a f(t, d) for every shadow sample of vdb_render's shadow ray from index point
+    /// @a p whose density d reaches the cutoff, at distance t (voxels), until f returns false.
+    /// @return false when the shadow ray misses the intersector's bbox.
+    template <typename SampleF>
+    bool forEachShadowSample(const Medium& m, const Vec3d& p, SampleF&& f)
+    {
+        Ray ray = m.shadowRay;
+        ray.setEye(p);
+        // What the intersector's setIndexRay does.
+        if (!ray.clip(shadow.bbox())) return false;
+        // The shadow lattice is measured from the sample, like the primary one from the eye,
+        // so the first shadowStep voxels toward the light never attenuate.
+        const double ss = m.shadowStep;
+        if (occupancy) {
+            // Why no spans: a lattice time lies in one of the intersector's spans exactly when
+            // its point lies in a set block (to rounding of the span ends), and the bit test
+            // per sample costs less than the DDA's step per block the spans would need.
+            for (double k = std::ceil(ray.t0() / ss); k * ss <= ray.t1(); ++k) {
+                const Vec3d q = ray(k * ss);
+                const openvdb::Coord ijk = cellOf(q);
+                if (!occupancy->occupied(ijk)) continue;
+                const double d = sample(ijk, q);
+                ++stats.shadowSamples;
+                if (d >= m.cutoff && !f(k * ss, d)) return true;
+            }
+            return true;
+        }
+        shadow.setIndexRay(ray);
+        shadow.hits(shadowSpans);
+        for (const Ray::TimeSpan& span : shadowSpans) {
+            for (double t = ss * std::ceil(span.t0 / ss); t <= span.t1; t += ss) {
+                const double d = sample(ray(t));
+                ++stats.shadowSamples;
+                if (d >= m.cutoff && !f(t, d)) return true;
+            }
+        }
+        return true;
     }
 
     /// @brief Transmittance toward the light from index point @a p, and @a depth, the sum of
@@ -116,33 +167,26 @@ struct Tracer {
     /// @return false when the shadow ray misses the intersector's bbox.
     bool shadowTransmittance(const Medium& m, const Vec3d& p, Vec3d& trans, double& depth)
     {
-        Ray ray = m.shadowRay;
-        ray.setEye(p);
-        // What the intersector's setIndexRay and hits do, the latter by a bit test per block.
-        if (!ray.clip(shadow.bbox())) return false;
-        if (occupancy) {
-            occupancy->hits(ray, shadowSpans);
-        } else {
-            shadow.setIndexRay(ray);
-            shadow.hits(shadowSpans);
+        depth = 0.0;
+        // The gain hack: optical depth shrinks with distance, to fake multiple scattering.
+        auto addDepth = [&](double t, double d) { return d * m.shadowStep / (1.0 + t * m.gain); };
+        if (m.grey) {
+            // Why no exp per sample: with equal channels vdb_render's product of exps is
+            // exp(extinction * depth) to rounding, and its stop (|trans|^2 < cutoff) is a depth.
+            const bool hit = forEachShadowSample(m, p, [&](double t, double d) {
+                depth += addDepth(t, d);
+                return depth <= m.opaqueShadowDepth;
+            });
+            trans = Vec3d(std::exp(m.extinction[0] * depth));
+            return hit;
         }
         trans = Vec3d(1.0);
-        depth = 0.0;
-        for (const Ray::TimeSpan& span : shadowSpans) {
-            // The shadow lattice is measured from the sample, like the primary one from the eye,
-            // so the first shadowStep voxels toward the light never attenuate.
-            for (double t = m.shadowStep * std::ceil(span.t0 / m.shadowStep); t <= span.t1; t += m.shadowStep) {
-                const double d = sample(ray(t));
-                ++stats.shadowSamples;
-                if (d < m.cutoff) continue;
-                // The gain hack: optical depth shrinks with distance, to fake multiple scattering.
-                const double scale = 1.0 + t * m.gain;
-                trans *= expPerChannel(m, [&](double e) { return e * d * m.shadowStep / scale; });
-                depth += d * m.shadowStep / scale;
-                if (trans.lengthSqr() < m.cutoff) return true;
-            }
-        }
-        return true;
+        return forEachShadowSample(m, p, [&](double t, double d) {
+            const double dDepth = addDepth(t, d);
+            trans *= expPerChannel(m, [&](double e) { return e * dDepth; });
+            depth += dDepth;
+            return trans.lengthSqr() >= m.cutoff;
+        });
     }
 
     /// @brief Transmittance toward the light from index point @a p through the shadow cache:
@@ -170,14 +214,14 @@ struct Tracer {
         return true;
     }
 
-    /// March the primary index ray set on @a primary, accumulating luminance and transmittance.
+    /// March primaryRay through primarySpans, accumulating luminance and transmittance.
     void marchPrimary(const Medium& m, Vec3d& trans, Vec3d& lumi)
     {
         const Vec3d one(1.0);
         for (const Ray::TimeSpan& span : primarySpans) {
             // Lattice from the eye, restarted in every span, inclusive of t1.
             for (double t = m.step * std::ceil(span.t0 / m.step); t <= span.t1; t += m.step) {
-                const Vec3d p = primary.getIndexPos(t);
+                const Vec3d p = primaryRay(t);
                 const double d = sample(p);
                 ++stats.samples;
                 // vdb_render drops thin samples outright: fog thinner than cutoff is empty.
@@ -207,9 +251,16 @@ struct Tracer {
     {
         ++stats.rays;
         // The camera ray goes to index space once; all times below are index times.
-        if (!primary.setIndexRay(worldRay.worldToIndex(grid))) return;
+        // What the intersector's setIndexRay does (the clip), then its hits.
+        primaryRay = worldRay.worldToIndex(grid);
+        if (!primaryRay.clip(primary.bbox())) return;
         ++stats.raysHit;
-        primary.hits(primarySpans);
+        if (occupancy) {
+            occupancy->hits(primaryRay, primarySpans);
+        } else {
+            primary.setIndexRay(primaryRay);
+            primary.hits(primarySpans);
+        }
         stats.spans += primarySpans.size();
         Vec3d trans(1.0), lumi(0.0);
         marchPrimary(m, trans, lumi);
@@ -232,6 +283,7 @@ mediumOf(const VdbRenderSettings& s, const openvdb::FloatGrid& grid)
                   s.step,
                   s.shadowStep,
                   s.shadowCacheSpacing,
+                  std::log(s.cutoff / 3.0) / (2.0 * extinction[0]),
                   Ray(Vec3d(0.0), s.lightDir.unit()).worldToIndex(grid)};
 }
 

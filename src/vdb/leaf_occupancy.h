@@ -29,10 +29,10 @@ public:
 
     bool valid() const { return !mBits.empty(); }
 
-    /// Whether the block with origin @a block (a multiple of 8) is set; false outside the box.
-    bool occupied(const openvdb::Coord& block) const
+    /// Whether the block holding index coordinate @a ijk is set; false outside the box.
+    bool occupied(const openvdb::Coord& ijk) const
     {
-        const openvdb::Coord b(block.x() >> kLog2Dim, block.y() >> kLog2Dim, block.z() >> kLog2Dim);
+        const openvdb::Coord b(ijk.x() >> kLog2Dim, ijk.y() >> kLog2Dim, ijk.z() >> kLog2Dim);
         if (b.x() < mMin.x() || b.y() < mMin.y() || b.z() < mMin.z() || b.x() >= mMax.x() || b.y() >= mMax.y() ||
             b.z() >= mMax.z()) {
             return false;

@@ -266,6 +266,23 @@ TEST(VdbRenderParity, SphereFromInside)
     expectParity(dir, writeSphere(dir), s, "sphere inside");
 }
 
+TEST(VdbRenderParity, BlocksTooFarApartForTheLeafBitmap)
+{
+    // A second sphere 5200 voxels away on every axis makes the bbox 650^3 blocks, past
+    // LeafOccupancy::kMaxBlocks: spans and shadow samples then come from the intersector.
+    const std::string dir = test::scratchFolder();
+    auto grid = test::fogSphere(15.0f, openvdb::Vec3f(3.0f, -2.0f, 1.0f), 0.5f);
+    auto far = test::fogSphere(2.0f, openvdb::Vec3f(2600.0f), 0.5f);
+    grid->tree().merge(far->tree());
+    ASSERT_GT(openvdb::Coord(grid->evalActiveVoxelDim()).x() / 8, 640);
+    const std::string path = dir + "/far_apart.vdb";
+    test::writeVdb(path, {grid});
+    VdbRenderSettings s = smallImage();
+    s.translate = kSphereCentre + Vec3d(20.0, 25.0, 60.0);
+    s.lookat = kSphereCentre;
+    expectParity(dir, path, s, "far apart");
+}
+
 // ---- vdb_render's quirks, pinned on small volumes with known answers ----
 
 /// A small orthographic view down −z of the middle of the box [0, 63]^3 from z = 100.
