@@ -176,10 +176,12 @@ validate(const RenderSettings& s)
     if (!finite(c.up) || !(c.up.length() > 0.0)) fail("--up " + str(c.up) + ": must be a non-zero vector");
 }
 
+namespace {
+
+/// render(), inside the task arena of the settings' thread count.
 RenderResult
-render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback& progress)
+renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback& progress, int threads)
 {
-    validate(s);
     scene.validate();
     const EffectSet effects = scene.effects();
     checkRuleFits(s, effects);
@@ -307,21 +309,17 @@ render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback
     }
     const double setupSeconds = secondsSince(tSetup);
 
-    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
     const bool aovs = !s.aovs.empty();
     const LightKind shadows = s.shadows == ShadowMode::Cache ? LightKind::Cached : LightKind::Exact;
     const auto t0 = Clock::now();
-    arena.execute([&] {
-        if (effects.transfer) {
-            result.stats = runTransferFunction(c, aovs);
-        } else if (effects.lights) {
-            result.stats = effects.chromatic ? runSingleScatteringRgb(c, effects, shadows, aovs)
-                                             : runSingleScatteringGrey(c, effects, shadows, aovs);
-        } else {
-            result.stats = runEmissionAbsorption(c, effects, s.quadrature, aovs);
-        }
-    });
+    if (effects.transfer) {
+        result.stats = runTransferFunction(c, aovs);
+    } else if (effects.lights) {
+        result.stats = effects.chromatic ? runSingleScatteringRgb(c, effects, shadows, aovs)
+                                         : runSingleScatteringGrey(c, effects, shadows, aovs);
+    } else {
+        result.stats = runEmissionAbsorption(c, effects, s.quadrature, aovs);
+    }
     result.stats.seconds = secondsSince(t0);
     result.stats.setupSeconds = setupSeconds;
     result.stats.threads = threads;
@@ -346,6 +344,21 @@ render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback
         md.emplace_back("zeta:shadows", std::string(s.shadows == ShadowMode::Cache ? "cache" : "exact") + ", step " +
                                             str(s.shadowStepVoxels) + " voxels");
     }
+    return result;
+}
+
+} // namespace
+
+RenderResult
+render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback& progress)
+{
+    validate(s);
+    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
+    // Why setup inside the arena too: its parallel loops (bricks, mask dilation, dense
+    // copies) would otherwise take every core whatever the settings' thread count says.
+    tbb::task_arena arena(threads);
+    RenderResult result;
+    arena.execute([&] { result = renderInArena(scene, s, progress, threads); });
     return result;
 }
 

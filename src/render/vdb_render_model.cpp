@@ -411,16 +411,13 @@ validate(const VdbRenderSettings& s)
     }
 }
 
+namespace {
+
+/// renderVdbRenderModel(), inside the task arena of the settings' thread count.
 Image
-renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats)
+renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats, int threads)
 {
-    validate(s);
-    const openvdb::math::MapBase& map = *grid.transform().baseMap();
-    if (!map.isLinear() || !grid.hasUniformVoxels()) {
-        throw InputError("grid '" + grid.getName() + "': vdb_render's model needs a linear transform with uniform voxels");
-    }
     Image image(s.width, s.height);
-    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
     RenderStats total;
     total.threads = threads;
     // VolumeRayIntersector refuses an empty tree (so does vdb_render); nothing shows.
@@ -462,21 +459,35 @@ renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s,
     total.setupSeconds = secondsSince(t0);
 
     const auto t1 = Clock::now();
-    tbb::task_arena arena(threads);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, s.height), [&](const tbb::blocked_range<int>& rows) {
-            Tracer& tracer = tracers.local();
-            for (int j = rows.begin(); j < rows.end(); ++j) {
-                for (int i = 0; i < s.width; ++i) {
-                    tracer.tracePixel(medium, camera->getRay(std::size_t(i), std::size_t(j)), grid,
-                                      image.pixel(i, j));
-                }
+    tbb::parallel_for(tbb::blocked_range<int>(0, s.height), [&](const tbb::blocked_range<int>& rows) {
+        Tracer& tracer = tracers.local();
+        for (int j = rows.begin(); j < rows.end(); ++j) {
+            for (int i = 0; i < s.width; ++i) {
+                tracer.tracePixel(medium, camera->getRay(std::size_t(i), std::size_t(j)), grid, image.pixel(i, j));
             }
-        });
+        }
     });
     total.seconds = secondsSince(t1);
     for (const Tracer& tracer : tracers) total += tracer.stats;
     if (stats) *stats = total;
+    return image;
+}
+
+} // namespace
+
+Image
+renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats)
+{
+    validate(s);
+    const openvdb::math::MapBase& map = *grid.transform().baseMap();
+    if (!map.isLinear() || !grid.hasUniformVoxels()) {
+        throw InputError("grid '" + grid.getName() + "': vdb_render's model needs a linear transform with uniform voxels");
+    }
+    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
+    // Why setup inside the arena too: the bricks' parallel fill would otherwise take every core.
+    tbb::task_arena arena(threads);
+    Image image;
+    arena.execute([&] { image = renderInArena(grid, s, stats, threads); });
     return image;
 }
 
