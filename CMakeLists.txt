@@ -11,6 +11,8 @@ endif()
 # Debian ships FindOpenVDB.cmake under the system cmake folder, not as a config package.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
 
+include(GNUInstallDirs)
+
 find_package(OpenVDB REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR REQUIRED)
@@ -20,6 +22,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(src)
+add_subdirectory(python)
 
 # Google Benchmark (Debian's libbenchmark-dev) is optional: without it there are no micro-benchmarks.
 find_package(benchmark QUIET)

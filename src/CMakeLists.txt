@@ -1,5 +1,5 @@
-# The library holds all rendering code; the CLI is a thin client of it.
-add_library(zeta_lib
+# The library holds all rendering code; the CLI is a thin client of its API (zeta/zeta.h).
+add_library(zeta_lib SHARED
   core/convention.h
   core/error.h
   vdb/density_volume.cpp
@@ -16,6 +16,7 @@ add_library(zeta_lib
   render/camera.cpp
   render/image_io.cpp
   render/image_difference.cpp
+  render/image_parts.cpp
   render/atomic_file.cpp
   render/volume_scene.cpp
   render/kernel.cpp
@@ -30,12 +31,22 @@ add_library(zeta_lib
   render/vdb_render_model.cpp
   study/accuracy_study.cpp
   generate/fractal_cloud.cpp
+  zeta/render_job.cpp
+  zeta/frame_sequence.cpp
 )
-target_include_directories(zeta_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The version header, generated from project(); installed beside zeta.h.
+configure_file(zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)
+# Installed, the headers keep this tree's layout under include/zeta: <zeta/zeta.h> and the
+# headers it includes ("render/renderer.h") both resolve from that one folder.
+target_include_directories(zeta_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/zeta>)
 target_compile_options(zeta_lib PRIVATE -Wall -Wextra)
 target_link_libraries(zeta_lib PUBLIC
   OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR Imath::Imath PNG::PNG nlohmann_json::nlohmann_json)
-set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta)
+set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta EXPORT_NAME zeta VERSION ${PROJECT_VERSION}
+                                          SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # The command-line front end: option parsing and the subcommands, a static library so the
 # tests can call its parsers; main.cpp only dispatches.
@@ -48,6 +59,7 @@ add_library(zeta_cli STATIC
   cli/study_command.cpp
   cli/cloud_command.cpp
   cli/convert_command.cpp
+  cli/merge_command.cpp
   cli/progress_bar.cpp
   cli/vdb_render_options.cpp
 )
@@ -59,4 +71,22 @@ target_compile_definitions(zeta_cli PRIVATE ZETA_TOOLS_DIR="${PROJECT_SOURCE_DIR
 add_executable(zeta cli/main.cpp)
 target_compile_options(zeta PRIVATE -Wall -Wextra)
 target_link_libraries(zeta PRIVATE zeta_cli)
-set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# cmake --install: the library, its headers, the zeta executable and a CMake package, so
+# find_package(zeta CONFIG REQUIRED) + target_link_libraries(app zeta::zeta) works.
+install(TARGETS zeta_lib EXPORT zetaTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS zeta RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta
+  FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/generated/zeta/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta/zeta)
+install(EXPORT zetaTargets NAMESPACE zeta:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/zeta)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/zetaConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/zetaConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/zeta)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/zetaConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/zetaConfig.cmake ${PROJECT_BINARY_DIR}/zetaConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/zeta)

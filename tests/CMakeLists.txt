@@ -24,6 +24,9 @@ add_executable(zeta_tests
   scene/transfer_function_test.cpp
   scene/scene_file_test.cpp
   generate/fractal_cloud_test.cpp
+  render/image_parts_test.cpp
+  zeta/render_api_test.cpp
+  zeta/frame_sequence_test.cpp
 )
 target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_tests PRIVATE zeta_cli GTest::gtest_main)

@@ -18,6 +18,8 @@ std::function<void()> addStudyCommand(CLI::App& app);
 std::function<void()> addCloudCommand(CLI::App& app);
 /// Registers `zeta convert`: the density grid as zeta loads it, written to a new .vdb.
 std::function<void()> addConvertCommand(CLI::App& app);
+/// Registers `zeta merge`: EXR parts (farm tiles) stitched into the whole image.
+std::function<void()> addMergeCommand(CLI::App& app);
 /// Registers `zeta diff`; the action sets @a exitCode to 1 when the images differ too much.
 std::function<void()> addDiffCommand(CLI::App& app, int& exitCode);
 

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "zeta/version.h"
 
 #include <iostream>
 #include <new>
@@ -15,12 +16,13 @@ main(int argc, char** argv)
 {
     CLI::App app{"zeta: a sparse-volume integrator for OpenVDB fog volumes", "zeta"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "zeta 0.1.0");
+    app.set_version_flag("--version", std::string("zeta ") + zeta::kVersion);
     const auto render = zeta::cli::addRenderCommand(app);
     const auto info = zeta::cli::addInfoCommand(app);
     const auto study = zeta::cli::addStudyCommand(app);
     const auto cloud = zeta::cli::addCloudCommand(app);
     const auto convert = zeta::cli::addConvertCommand(app);
+    const auto merge = zeta::cli::addMergeCommand(app);
     int exitCode = 0;
     const auto diff = zeta::cli::addDiffCommand(app, exitCode);
 
@@ -44,6 +46,7 @@ main(int argc, char** argv)
         else if (app.got_subcommand("study")) study();
         else if (app.got_subcommand("cloud")) cloud();
         else if (app.got_subcommand("convert")) convert();
+        else if (app.got_subcommand("merge")) merge();
         return exitCode;
     } catch (const zeta::InputError& e) {
         std::cerr << "zeta: error: " << e.what() << "\n";

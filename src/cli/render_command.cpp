@@ -4,16 +4,11 @@
 #include "cli/scene_options.h"
 #include "cli/vdb_render_options.h"
 #include "core/error.h"
-#include "render/atomic_file.h"
-#include "render/image_io.h"
-#include "render/error_estimate.h"
-#include "render/reference.h"
-#include "render/renderer.h"
-#include "render/vdb_render_model.h"
-#include "vdb/density_volume.h"
+#include "zeta/zeta.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -33,7 +28,9 @@ struct RenderArgs {
     std::string output, png, model = "zeta", aov;
     std::string quadrature, zeta, shadows;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
+    std::string crop, tile, frames, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
+    bool skipExisting = false;
 };
 
 bool
@@ -107,79 +104,51 @@ toScene(const RenderArgs& a)
     return scene;
 }
 
-/// Refuses an output that would overwrite an input or could not be written, or that has
-/// layers a PNG cannot hold.
+/// The part of the image --crop X0,Y0,X1,Y1 or --tile I/N names, if any.
+std::optional<PixelRect>
+cropOf(const RenderArgs& a, int width, int height)
+{
+    if (!a.crop.empty() && !a.tile.empty()) throw InputError("--crop and --tile: give one or the other");
+    if (!a.crop.empty()) {
+        const std::vector<double> v = parseNumberList("--crop", a.crop);
+        auto whole = [](double x) { return x == std::floor(x) && std::abs(x) < double(1 << 30); };
+        if (v.size() != 4 || !std::all_of(v.begin(), v.end(), whole)) {
+            throw InputError("--crop " + a.crop + ": must be four whole pixel numbers X0,Y0,X1,Y1");
+        }
+        const PixelRect r{int(v[0]), int(v[1]), int(v[2]), int(v[3])};
+        checkCrop(r, width, height);
+        return r;
+    }
+    if (!a.tile.empty()) {
+        const std::size_t slash = a.tile.find('/');
+        if (slash == std::string::npos) throw InputError("--tile " + a.tile + ": must be I/N (tile I of N, from 0)");
+        const int n = parseInt("--tile", a.tile.substr(slash + 1), 1, height);
+        const int i = parseInt("--tile", a.tile.substr(0, slash), 0, n - 1);
+        return tileOf(i, n, width, height);
+    }
+    return std::nullopt;
+}
+
+/// Where a part of the image goes: an EXR only, which merge can stitch.
 void
-checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs)
+checkPartOutputs(const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
-        const bool exr = endsWith(out.path, ".exr");
-        if (!exr && !endsWith(out.path, ".png")) {
-            throw InputError("-o " + out.path + ": the output must end in .exr or .png");
+        if (!endsWith(out.path, ".exr")) {
+            throw InputError("-o " + out.path + ": a --crop or --tile part must be an .exr (zeta merge stitches them)");
         }
-        if (!exr && !out.aovs.empty()) throw InputError("--aov: " + out.path + " is a PNG, which holds RGBA only");
-        for (const std::string& input : inputs) {
-            std::error_code ec;
-            if (std::filesystem::equivalent(out.path, input, ec)) {
-                throw InputError("-o " + out.path + ": is the input file");
-            }
-        }
-        checkWritable(out.path);
-    }
-}
-
-/// The image with only the AOV layers @a aovs (and the error estimate) kept.
-Image
-withLayers(const Image& image, const std::vector<std::string>& aovs)
-{
-    Image out = image;
-    out.layers.clear();
-    for (const auto& layer : image.layers) {
-        const std::string& name = layer.first;
-        bool keep = name == "error";
-        for (const std::string& aov : aovs) {
-            keep = keep || name.rfind(aov + ".", 0) == 0 || name.rfind(aov + "_", 0) == 0;
-        }
-        if (keep) out.layers.push_back(layer);
-    }
-    return out;
-}
-
-void
-writeOutputs(const Image& image, const std::vector<Output>& outputs)
-{
-    for (const Output& out : outputs) {
-        if (endsWith(out.path, ".exr")) {
-            writeExr(withLayers(image, out.aovs), out.path);
-        } else {
-            writePng(image, out.path);
-        }
-    }
-}
-
-/// The grids @a scene binds; with a scene file @a input, a problem names the file and the
-/// JSON path that led to it (volume.file for a missing volume file, else volume).
-VolumeScene
-loadVolume(const Scene& scene, const std::string& input)
-{
-    if (!isSceneFile(input)) return loadVolumeScene(scene);
-    try {
-        return loadVolumeScene(scene);
-    } catch (const InputError& e) {
-        const bool noFile = !std::filesystem::is_regular_file(scene.volume.file);
-        throw InputError(input + (noFile ? ": volume.file: " : ": volume: ") + e.what());
     }
 }
 
 void
-printStats(const RenderResult& r, const std::string& label)
+printStats(const RenderOutput& r)
 {
     const RenderStats& s = r.stats;
     std::cout << std::fixed << std::setprecision(3);
-    std::cout << "grid        " << label << "\n";
+    std::cout << "grid        " << r.label << "\n";
     if (!s.effects.empty()) std::cout << "effects     " << s.effects << "\n";
-    std::cout << "camera      " << r.camera.describe() << "\n"
-              << "rays        " << s.rays << " (" << s.raysHit << " enter the volume)\n"
+    if (r.camera) std::cout << "camera      " << r.camera->describe() << "\n";
+    std::cout << "rays        " << s.rays << " (" << s.raysHit << " enter the volume)\n"
               << "samples     " << s.samples << " primary, " << s.shadowSamples << " shadow\n"
               << "spans       " << s.spans << "\n"
               << "skipped     " << std::setprecision(1) << 100.0 * s.skippedFraction()
@@ -188,10 +157,22 @@ printStats(const RenderResult& r, const std::string& label)
               << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
               << "integrate   " << s.seconds << " s on " << s.threads << " threads\n"
               << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
+    if (r.error) {
+        const ErrorSummary& e = *r.error;
+        std::cout << std::scientific << std::setprecision(3) << "error       estimated max " << e.maxError
+                  << ", rms " << e.rmsError << " (Richardson, order " << e.order << ", step " << std::defaultfloat
+                  << e.stepVoxels << " voxels, " << e.renders << " renders)\n";
+    }
 }
 
 void
-printWrote(const std::vector<Output>& outputs, const RenderResult& result)
+printWarnings(const RenderOutput& r)
+{
+    for (const std::string& w : r.warnings) std::cerr << "zeta: warning: " << w << "\n";
+}
+
+void
+printWrote(const std::vector<Output>& outputs, const RenderOutput& result)
 {
     std::cout << std::fixed << std::setprecision(3) << "zeta: wrote";
     for (const Output& out : outputs) std::cout << " " << out.path;
@@ -233,92 +214,101 @@ checkModelOptions(const RenderArgs& a)
 }
 
 /// --model vdb_render: vdb_render's optical model and camera, its option names and defaults.
-void
-runVdbRenderModel(const RenderArgs& a)
+RenderJob
+vdbRenderJob(const RenderArgs& a)
 {
     if (isSceneFile(a.scene.input)) throw InputError("--model vdb_render renders a .vdb file, not a scene file");
-    VdbRenderSettings settings = vdbRenderSettings(a.vdb, a.step, a.scene.lookat, a.scene.up, a.scene.fov,
-                                                   a.scene.res, a.scene.threads);
-    settings.shadowCache = a.shadows == "cache";
-    if (!a.vdb.cacheSpacing.empty() && !settings.shadowCache) {
+    RenderJob job;
+    job.model = Model::VdbRender;
+    job.vdbRender = vdbRenderSettings(a.vdb, a.step, a.scene.lookat, a.scene.up, a.scene.fov, a.scene.res,
+                                      a.scene.threads);
+    job.vdbRender.shadowCache = a.shadows == "cache";
+    if (!a.vdb.cacheSpacing.empty() && !job.vdbRender.shadowCache) {
         throw InputError("--shadow-cache-spacing is an option of --shadows cache");
     }
-    std::vector<Output> outputs;
-    if (!a.output.empty()) outputs.push_back(Output{a.output, {}});
-    if (!a.png.empty()) outputs.push_back(Output{a.png, {}});
-    if (outputs.empty()) throw InputError("-o: no output given");
-    checkOutputs(outputs, {a.scene.input});
-    const DensityVolume volume =
-        DensityVolume::load(a.scene.input, a.scene.grid, a.scene.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse,
-                            a.scene.fromLevelSet);
-    RenderResult result;
-    result.image = renderVdbRenderModel(volume.grid(), settings, &result.stats);
-    result.stats.effects = std::string("vdb_render model: absorption, single scattering (1 directional light, ") +
-                           (settings.shadowCache ? "shadow cache)" : "exact shadows)");
-    writeOutputs(result.image, outputs);
-    if (a.stats) printStats(result, volume.label());
-    printWrote(outputs, result);
+    job.vdbRender.crop = cropOf(a, job.vdbRender.width, job.vdbRender.height);
+    VolumeBinding& b = job.scene.volume;
+    b.file = a.scene.input;
+    b.density = a.scene.grid;
+    b.sanitize = a.scene.sanitize;
+    b.fromLevelSet = a.scene.fromLevelSet;
+    if (!a.output.empty()) job.scene.outputs.push_back(Output{a.output, {}});
+    if (!a.png.empty()) job.scene.outputs.push_back(Output{a.png, {}});
+    if (job.scene.outputs.empty()) throw InputError("-o: no output given");
+    return job;
+}
+
+/// zeta's own model: the scene with the command's options over it.
+RenderJob
+zetaJob(const RenderArgs& a)
+{
+    RenderJob job;
+    job.scene = toScene(a);
+    if (isSceneFile(a.scene.input)) job.sceneFile = a.scene.input;
+    RenderSettings& s = job.scene.settings;
+    s.crop = cropOf(a, s.width, s.height);
+    if (!a.tolerance.empty()) {
+        job.accuracy.tolerance = parseNumber("--tolerance", a.tolerance);
+        if (!(*job.accuracy.tolerance > 0.0)) throw InputError("--tolerance " + a.tolerance + ": must be > 0");
+    }
+    job.accuracy.reference = a.reference;
+    job.accuracy.estimateError = a.estimateError;
+    if (a.reference && (a.estimateError || !a.tolerance.empty())) {
+        throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
+    }
+    return job;
+}
+
+/// --frames: one line per frame, resumable with --skip-existing.
+void
+runSequence(const RenderArgs& a, const RenderJob& job)
+{
+    SequenceOptions options;
+    options.range = FrameRange::parse(a.frames);
+    options.skipExisting = a.skipExisting;
+    options.skipMissing = a.missing == "skip";
+    renderSequence(job, options, [&](const FrameReport& f) {
+        std::cout << "frame " << f.frame << " (" << f.index + 1 << "/" << f.count << ") ";
+        switch (f.status) {
+        case FrameReport::Status::SkippedExisting:
+            std::cout << "skipped: " << f.outputs.front() << " exists\n";
+            break;
+        case FrameReport::Status::SkippedMissing:
+            std::cout << "skipped: " << f.input << " is missing\n";
+            break;
+        case FrameReport::Status::Rendered:
+            printWarnings(*f.output);
+            if (a.stats) printStats(*f.output);
+            std::cout << std::fixed << std::setprecision(3) << f.input << " -> " << f.outputs.front();
+            for (std::size_t k = 1; k < f.outputs.size(); ++k) std::cout << ", " << f.outputs[k];
+            std::cout << " (" << f.output->stats.setupSeconds + f.output->stats.seconds << " s)\n";
+            break;
+        }
+        std::cout.flush();
+    });
 }
 
 void
 run(const RenderArgs& a)
 {
     checkModelOptions(a);
-    if (a.model == "vdb_render") return runVdbRenderModel(a);
-    const Scene scene = toScene(a);
+    const RenderJob job = a.model == "vdb_render" ? vdbRenderJob(a) : zetaJob(a);
+    const bool part = !a.crop.empty() || !a.tile.empty();
+    if (part) checkPartOutputs(job.scene.outputs);
+    if (!a.frames.empty()) return runSequence(a, job);
+    if (a.skipExisting || a.missing != "error") throw InputError("--skip-existing and --missing are options of --frames");
 
     // Decide every output before any work, so a bad path costs nothing and writes nothing.
-    checkOutputs(scene.outputs, {a.scene.input, scene.volume.file});
-
-    const double tolerance = a.tolerance.empty() ? 0.0 : parseNumber("--tolerance", a.tolerance);
-    if (!a.tolerance.empty() && !(tolerance > 0.0)) throw InputError("--tolerance " + a.tolerance + ": must be > 0");
-    if (a.reference && (a.estimateError || !a.tolerance.empty())) {
-        throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
-    }
-    const VolumeScene volume = loadVolume(scene, a.scene.input);
-    const RenderSettings& settings = scene.settings;
-
-    RenderResult result;
-    std::optional<EstimatedRender> estimate;
+    checkOutputs(job.scene.outputs, {a.scene.input, job.scene.volume.file});
+    RenderOutput result;
     {
         auto bar = std::make_shared<ProgressBar>();
-        const ProgressCallback progress = [bar](double f) { bar->update(f); };
-        if (!a.tolerance.empty()) {
-            estimate = renderToTolerance(volume, settings, tolerance, progress);
-        } else if (a.estimateError) {
-            estimate = renderWithErrorEstimate(volume, settings, progress);
-        }
-        if (estimate) {
-            result = std::move(estimate->render);
-        } else if (a.reference) {
-            ReferenceResult ref = renderReference(volume, settings, progress);
-            if (!ref.converged) {
-                std::cerr << "zeta: warning: the reference did not converge: halving the step to " << ref.stepVoxels
-                          << " voxels still changed a pixel by " << ref.lastChange << "\n";
-            }
-            result = std::move(ref.render);
-        } else {
-            result = render(volume, settings, progress);
-        }
+        result = render(job, RenderControl([bar](double f) { bar->update(f); }));
     }
-    writeOutputs(result.image, scene.outputs);
-
-    if (a.stats) {
-        printStats(result, volume.density.label());
-        if (volume.density.badVoxels().total() > 0) {
-            std::cout << "sanitized   " << volume.density.badVoxels().describe() << "\n";
-        }
-    }
-    if (a.stats && estimate) {
-        std::cout << std::scientific << std::setprecision(3) << "error       estimated max " << estimate->maxError
-                  << ", rms " << estimate->rmsError << " (Richardson, order " << estimate->order << ", step "
-                  << std::defaultfloat << estimate->stepVoxels << " voxels, " << estimate->renders << " renders)\n";
-    }
-    if (!a.tolerance.empty() && estimate->maxError > tolerance) {
-        std::cerr << "zeta: warning: --tolerance " << tolerance << " not met: estimated max error "
-                  << estimate->maxError << " at step " << estimate->stepVoxels << " voxels\n";
-    }
-    printWrote(scene.outputs, result);
+    writeOutputs(result, job.scene.outputs);
+    printWarnings(result);
+    if (a.stats) printStats(result);
+    printWrote(job.scene.outputs, result);
 }
 
 } // namespace
@@ -367,6 +357,18 @@ addRenderCommand(CLI::App& app)
                     "Pick the step so that the estimated max error stays below this (starting from --step)");
     cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path");
     cmd->add_flag("--stats", args->stats, "Print the effects, rays, samples, spans, skipped length, time and rate");
+    cmd->add_option("--crop", args->crop,
+                    "Render only pixels X0,Y0,X1,Y1 of the image (X1, Y1 exclusive; row 0 at the top) into an EXR "
+                    "whose data window they are; zeta merge stitches parts");
+    cmd->add_option("--tile", args->tile, "Render tile I of N (from 0): the image cut into N bands of rows");
+    cmd->add_option("--frames", args->frames,
+                    "Render frames FIRST-LAST[:STEP] (or N): the input and every output hold a frame pattern "
+                    "(####, %04d or $F4), replaced per frame");
+    cmd->add_flag("--skip-existing", args->skipExisting,
+                  "With --frames: leave frames whose outputs exist (resume an interrupted sequence)");
+    cmd->add_option("--missing", args->missing,
+                    "With --frames: a missing input frame is an error (default) or skipped")
+        ->check(CLI::IsMember({"error", "skip"}));
     addVdbRenderOptions(cmd, args->vdb);
     return [args] { run(*args); };
 }

@@ -60,14 +60,14 @@ scaleSteps(RenderSettings& s, double factor)
 } // namespace
 
 EstimatedRender
-renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& settings, const ProgressCallback& progress)
+renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& settings, const RenderControl& control)
 {
     EstimatedRender e;
     e.order = ruleOrder(settings);
     e.stepVoxels = settings.stepVoxels;
-    e.render = render(volume, settings, progress);
+    e.render = render(volume, settings, control);
     e.renders = 1;
-    const std::size_t pixels = std::size_t(settings.width) * settings.height;
+    const std::size_t pixels = e.render.image.rgba.size() / 4;
     e.error.assign(pixels, 0.0f);
 
     if (e.order > 0) {
@@ -76,7 +76,7 @@ renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& setting
         // estimate overshoots by 2-4x on real files; between dt and dt/2 it holds.
         RenderSettings fine = settings;
         scaleSteps(fine, 0.5);
-        const RenderResult other = render(volume, fine, progress);
+        const RenderResult other = render(volume, fine, control);
         ++e.renders;
         // I_dt - I_dt/2 = C dt^p (1 - 2^-p), so the error of I_dt is that times 2^p / (2^p - 1).
         const double factor = std::pow(2.0, e.order) / (std::pow(2.0, e.order) - 1.0);
@@ -102,7 +102,7 @@ renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& setting
 
 EstimatedRender
 renderToTolerance(const VolumeScene& volume, const RenderSettings& settings, double tolerance,
-                  const ProgressCallback& progress)
+                  const RenderControl& control)
 {
     if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
         throw InputError("--tolerance " + str(tolerance) + ": must be a finite number > 0");
@@ -112,7 +112,7 @@ renderToTolerance(const VolumeScene& volume, const RenderSettings& settings, dou
     EstimatedRender e, best;
     bool met = false;
     for (int round = 0; round < kMaxToleranceRounds; ++round) {
-        e = renderWithErrorEstimate(volume, s, progress);
+        e = renderWithErrorEstimate(volume, s, control);
         renders += e.renders;
         if (e.order == 0) break;  // step-free: nothing to choose
         // error ~ C dt^p: the step that would just meet the tolerance, with a margin.

@@ -28,12 +28,12 @@ struct EstimatedRender {
 /// estimate the error of the first by Richardson extrapolation: if I_dt = I + C dt^p, then
 /// I_dt - I = (I_dt - I_dt/2) 2^p / (2^p - 1). (The error of I_dt/2 is that over 2^p.)
 EstimatedRender renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& settings,
-                                        const ProgressCallback& progress = {});
+                                        const RenderControl& control = {});
 
 /// @brief Find the largest step whose estimated max error is at most @a tolerance, starting
 /// from settings.stepVoxels and predicting the next step from the order, and render with it.
 /// @throw InputError if @a tolerance is not positive.
 EstimatedRender renderToTolerance(const VolumeScene& volume, const RenderSettings& settings, double tolerance,
-                                  const ProgressCallback& progress = {});
+                                  const RenderControl& control = {});
 
 } // namespace zeta

@@ -1,6 +1,7 @@
 #pragma once
 /// @file image.h
-/// @brief A float RGBA image, row 0 at the top, with the metadata written beside it.
+/// @brief A float RGBA image, row 0 at the top, with the metadata written beside it; it may
+/// hold only a rectangle of a larger image (a render-farm tile).
 
 #include <cstddef>
 #include <string>
@@ -9,8 +10,25 @@
 
 namespace zeta {
 
+/// @brief Pixels [x0, x1) x [y0, y1) of an image, in the full image's pixel coordinates
+/// (column i, row j, row 0 at the top).
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    /// Whether it lies inside a @a w x @a h image.
+    bool inside(int w, int h) const { return x0 >= 0 && y0 >= 0 && x1 <= w && y1 <= h; }
+    bool operator==(const PixelRect&) const = default;
+};
+
 struct Image {
-    int width = 0, height = 0;
+    int width = 0, height = 0;  ///< of the pixels held
+    /// Where the held pixels sit in the full image (an EXR's data window inside its display
+    /// window): a whole image is window {0, 0, width, height} of a width x height display.
+    PixelRect window;
+    int displayWidth = 0, displayHeight = 0;
     /// Interleaved R, G, B, A per pixel, rows top to bottom. RGB is associated colour
     /// (C + T * I0), A = 1 - T.
     std::vector<float> rgba;
@@ -20,9 +38,22 @@ struct Image {
     std::vector<std::pair<std::string, std::vector<float>>> layers;
 
     Image() = default;
-    Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * h * 4, 0.0f) {}
-    float* pixel(int i, int j) { return &rgba[(std::size_t(j) * width + i) * 4]; }
-    const float* pixel(int i, int j) const { return &rgba[(std::size_t(j) * width + i) * 4]; }
+    /// A whole w x h image, zeroed.
+    Image(int w, int h) : Image(w, h, PixelRect{0, 0, w, h}) {}
+    /// The pixels @a part of a @a w x @a h image, zeroed.
+    Image(int w, int h, const PixelRect& part)
+        : width(part.width()), height(part.height()), window(part), displayWidth(w), displayHeight(h),
+          rgba(std::size_t(part.width()) * std::size_t(part.height()) * 4, 0.0f)
+    {
+    }
+
+    /// Whether it holds the whole of its display window.
+    bool whole() const { return window == PixelRect{0, 0, displayWidth, displayHeight}; }
+    /// Index of full-image pixel (i, j), which must lie in the window, into a layer.
+    std::size_t indexOf(int i, int j) const { return std::size_t(j - window.y0) * width + std::size_t(i - window.x0); }
+    /// RGBA of full-image pixel (i, j), which must lie in the window.
+    float* pixel(int i, int j) { return &rgba[indexOf(i, j) * 4]; }
+    const float* pixel(int i, int j) const { return &rgba[indexOf(i, j) * 4]; }
 };
 
 } // namespace zeta

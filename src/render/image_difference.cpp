@@ -21,7 +21,9 @@ ImageDifference
 compareImages(const Image& a, const Image& b)
 {
     ImageDifference d;
-    if (a.width != b.width || a.height != b.height) {
+    // Parts of images compare only when they are the same part.
+    if (a.width != b.width || a.height != b.height || a.window != b.window || a.displayWidth != b.displayWidth ||
+        a.displayHeight != b.displayHeight) {
         d.sameSize = false;
         d.maxAbs = std::numeric_limits<double>::infinity();
         return d;
@@ -37,8 +39,8 @@ compareImages(const Image& a, const Image& b)
         if (e > d.maxAbs || d.worstX < 0) {
             d.maxAbs = e;
             const std::size_t p = k / 4;
-            d.worstX = int(p % a.width);
-            d.worstY = int(p / a.width);
+            d.worstX = a.window.x0 + int(p % a.width);
+            d.worstY = a.window.y0 + int(p / a.width);
             d.worstChannel = c;
         }
     }

@@ -9,7 +9,7 @@
 namespace zeta {
 
 struct ImageDifference {
-    bool sameSize = true;
+    bool sameSize = true;  ///< same size, and the same part of the same display size
     double maxAbs = 0.0;  ///< over every channel of every pixel; infinite if a NaN differs
     double rms = 0.0;     ///< over every channel of every pixel
     double maxAbsPerChannel[4] = {0.0, 0.0, 0.0, 0.0};

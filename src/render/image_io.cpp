@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 namespace zeta {
@@ -22,7 +23,11 @@ writeExr(const Image& image, const std::string& path)
 {
     writeAtomically(path, [&](const std::string& tmp) {
         try {
-            Imf::Header header(image.width, image.height);
+            // A part of an image (a farm tile) is its data window inside the display window.
+            const PixelRect& w = image.window;
+            const Imath::Box2i display({0, 0}, {image.displayWidth - 1, image.displayHeight - 1});
+            const Imath::Box2i data({w.x0, w.y0}, {w.x1 - 1, w.y1 - 1});
+            Imf::Header header(display, data);
             header.compression() = Imf::ZIP_COMPRESSION;
             for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
             for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(Imf::FLOAT));
@@ -30,11 +35,14 @@ writeExr(const Image& image, const std::string& path)
 
             Imf::FrameBuffer fb;
             const std::size_t px = 4 * sizeof(float), row = px * image.width;
-            char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data()));
+            // Slices are addressed from the data window's origin.
+            const std::ptrdiff_t origin = std::ptrdiff_t(w.x0) + std::ptrdiff_t(w.y0) * image.width;
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data())) - origin * std::ptrdiff_t(px);
             const char* names[4] = {"R", "G", "B", "A"};
             for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
             for (const auto& [name, values] : image.layers) {
-                char* layerBase = const_cast<char*>(reinterpret_cast<const char*>(values.data()));
+                char* layerBase = const_cast<char*>(reinterpret_cast<const char*>(values.data())) -
+                                  origin * std::ptrdiff_t(sizeof(float));
                 fb.insert(name, Imf::Slice(Imf::FLOAT, layerBase, sizeof(float), sizeof(float) * image.width));
             }
 
@@ -53,7 +61,11 @@ readExr(const std::string& path)
     try {
         Imf::InputFile file(path.c_str());
         const Imath::Box2i dw = file.header().dataWindow();
-        Image image(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
+        const Imath::Box2i display = file.header().displayWindow();
+        // zeta writes display windows from (0, 0); another writer's origin shifts both.
+        const PixelRect window{dw.min.x - display.min.x, dw.min.y - display.min.y, dw.max.x - display.min.x + 1,
+                               dw.max.y - display.min.y + 1};
+        Image image(display.max.x - display.min.x + 1, display.max.y - display.min.y + 1, window);
         Imf::FrameBuffer fb;
         const std::size_t px = 4 * sizeof(float), row = px * image.width;
         // Slices are addressed from the data window's origin, which need not be (0, 0).

@@ -50,16 +50,20 @@ RenderStats
 integrateTiles(const KernelContext& c, const std::function<void(int, int, int, int, RenderStats&)>& tileBody)
 {
     tbb::enumerable_thread_specific<RenderStats> stats;
-    const int tilesX = (c.width + kTileSize - 1) / kTileSize, tilesY = (c.height + kTileSize - 1) / kTileSize;
+    // The tiles cover the image's window: the whole image, or the crop of a farm tile.
+    const PixelRect& w = c.image->window;
+    const int tilesX = (w.width() + kTileSize - 1) / kTileSize, tilesY = (w.height() + kTileSize - 1) / kTileSize;
     const int tiles = tilesX * tilesY;
     std::atomic<int> done{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& range) {
         RenderStats& s = stats.local();
         for (int tile = range.begin(); tile < range.end(); ++tile) {
-            const int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
-            tileBody(x0, y0, std::min(x0 + kTileSize, c.width), std::min(y0 + kTileSize, c.height), s);
+            // A cancelled render skips its remaining tiles; render() then throws.
+            if (c.control->cancelled()) return;
+            const int x0 = w.x0 + (tile % tilesX) * kTileSize, y0 = w.y0 + (tile / tilesX) * kTileSize;
+            tileBody(x0, y0, std::min(x0 + kTileSize, w.x1), std::min(y0 + kTileSize, w.y1), s);
             const int n = ++done;
-            if (c.progress && *c.progress) (*c.progress)(double(n) / tiles);
+            c.control->report(double(n) / tiles);
         }
     });
     RenderStats total;

@@ -13,6 +13,7 @@
 #include "integrate/scene_medium.h"
 #include "integrate/shadow_march.h"
 #include "render/camera.h"
+#include "render/render_control.h"
 #include "render/image.h"
 #include "render/shadow_cache.h"
 #include "render/render_stats.h"
@@ -32,9 +33,6 @@
 
 namespace zeta {
 
-/// Called from worker threads with the fraction of tiles done; must be thread-safe.
-using ProgressCallback = std::function<void(double fraction)>;
-
 /// Which emission term a kernel computes.
 enum class EmissionKind { None, Field, Density };
 /// Which lights a kernel computes: none, shadow rays for all, or cached directional shadows.
@@ -44,7 +42,6 @@ enum class LightKind { None, Exact, Cached };
 struct KernelContext {
     // Image and camera.
     Camera camera;
-    int width = 0, height = 0;
     openvdb::Vec3d I0{0.0};              ///< background radiance behind the volume
     double offset = 0.5;                 ///< lattice offset within a step, when not jittered
     bool jitter = false;                 ///< draw the offset per pixel instead
@@ -83,7 +80,7 @@ struct KernelContext {
     Image* image = nullptr;
     bool aovPerLight = false;            ///< one scatter layer per light
     float* layer(const char* name) const;
-    const ProgressCallback* progress = nullptr;
+    const RenderControl* control = nullptr;  ///< progress per tile; a raised token skips the rest
 };
 
 namespace detail {
@@ -278,7 +275,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
         }
         for (int j = y0; j < y1; ++j) {
             for (int i = x0; i < x1; ++i) {
-                const std::size_t pixel = std::size_t(j) * c.width + i;
+                const std::size_t pixel = c.image->indexOf(i, j);
                 const detail::PixelRay pr = detail::pixelRay(c, i, j);
                 float* px = c.image->pixel(i, j);
                 ++s.rays;

@@ -38,7 +38,7 @@ changeBeyondFloatRounding(const Image& a, const Image& b)
 } // namespace
 
 ReferenceResult
-renderReference(const VolumeScene& volume, const RenderSettings& settings, const ProgressCallback& progress)
+renderReference(const VolumeScene& volume, const RenderSettings& settings, const RenderControl& control)
 {
     RenderSettings s = settings;
     s.zeta = ZetaMode::Exact;
@@ -53,7 +53,7 @@ renderReference(const VolumeScene& volume, const RenderSettings& settings, const
     ReferenceResult ref;
     if (s.sampler == SamplerKind::Nearest && greyConstantSource) {
         s.quadrature = Quadrature::Exact;
-        ref.render = render(volume, s, progress);
+        ref.render = render(volume, s, control);
         ref.converged = true;
         return ref;
     }
@@ -62,12 +62,12 @@ renderReference(const VolumeScene& volume, const RenderSettings& settings, const
     s.shadows = ShadowMode::Exact;
     s.stepVoxels = s.shadowStepVoxels = kFirstReferenceStep;
     const double finest = e.lights ? kFinestLitReferenceStep : kFinestReferenceStep;
-    ref.render = render(volume, s, progress);
+    ref.render = render(volume, s, control);
     ref.lastChange = std::numeric_limits<double>::infinity();
     while (s.stepVoxels * 0.5 >= finest) {
         s.stepVoxels *= 0.5;
         s.shadowStepVoxels = s.stepVoxels;
-        RenderResult finer = render(volume, s, progress);
+        RenderResult finer = render(volume, s, control);
         ref.lastChange = changeBeyondFloatRounding(finer.image, ref.render.image);
         ref.render = std::move(finer);
         ref.stepVoxels = s.stepVoxels;

@@ -24,6 +24,6 @@ constexpr double kReferenceTolerance = 1e-7;
 /// kReferenceTolerance, beyond two float spacings of its value (the image's own rounding),
 /// or the step reaches 1/1024 voxel, then converged is false.
 ReferenceResult renderReference(const VolumeScene& volume, const RenderSettings& settings,
-                                const ProgressCallback& progress = {});
+                                const RenderControl& control = {});
 
 } // namespace zeta

@@ -5,10 +5,12 @@
 #include "core/convention.h"
 #include "integrate/quadrature.h"
 #include "render/camera.h"
+#include "render/image.h"
 
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,9 @@ struct RenderSettings {
     std::vector<std::string> aovs;     ///< layers to compute beside RGBA (aov.h)
     bool dense = false;                ///< integrate through a dense copy, without the tree
     int threads = 0;                   ///< 0: all cores
+    /// Render only these pixels of the width x height image (a farm tile); the image holds
+    /// them with its window set, and each is bit-identical to the whole render's.
+    std::optional<PixelRect> crop;
 };
 
 /// @brief Throws InputError naming the first option with an impossible value.

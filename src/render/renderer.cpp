@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "render/aov.h"
+#include "render/image_parts.h"
 #include "render/kernels.h"
 #include "render/shadow_cache.h"
 #include "scene/blackbody.h"
@@ -141,6 +142,7 @@ validate(const RenderSettings& s)
     if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide) {
         fail("--res " + str(s.width) + "x" + str(s.height) + ": each side must be 1 to " + str(kMaxImageSide));
     }
+    if (s.crop) checkCrop(*s.crop, s.width, s.height);
     if (!(s.stepVoxels > 0.0) || !std::isfinite(s.stepVoxels)) fail("--step " + str(s.stepVoxels) + ": must be > 0");
     if (!(s.shadowStepVoxels > 0.0) || !std::isfinite(s.shadowStepVoxels)) {
         fail("--shadow-step " + str(s.shadowStepVoxels) + ": must be > 0");
@@ -180,7 +182,7 @@ namespace {
 
 /// render(), inside the task arena of the settings' thread count.
 RenderResult
-renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback& progress, int threads)
+renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderControl& control, int threads)
 {
     scene.validate();
     const EffectSet effects = scene.effects();
@@ -191,15 +193,13 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
     const openvdb::CoordBBox valueVoxels = scene.valueVoxels();
     RenderResult result;
     result.camera = Camera::resolve(s.camera, worldBoxOf(valueVoxels, transform), s.width, s.height);
-    result.image = Image(s.width, s.height);
+    result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
     addAovLayers(result.image, s, effects.lights ? scene.lights.size() : 0);
 
     // The frame: camera, lattice and the medium in the density grid's index space.
     const Medium& m = scene.medium;
     KernelContext c;
     c.camera = result.camera;
-    c.width = s.width;
-    c.height = s.height;
     c.I0 = s.background;
     c.offset = s.offset;
     c.jitter = s.jitter;
@@ -218,7 +218,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
     c.constant.ambient = c.albedo * scene.ambient;
     c.anisotropy = m.anisotropy;
     c.image = &result.image;
-    c.progress = &progress;
+    c.control = &control;
     c.aovPerLight = wants(s, "scatter") && effects.lights && scene.lights.size() > 1;
 
     const auto tSetup = Clock::now();
@@ -280,7 +280,10 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
     std::vector<const openvdb::FloatGrid*> spanGrids{&volume.grid()};
     if (c.field) spanGrids.push_back(c.field);
     const bool needTopology = !s.dense || (effects.lights && s.shadows == ShadowMode::Cache);
+    // Setup phases check the token between them: each takes at most about a second.
+    control.check();
     if (needTopology) topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
+    control.check();
     if (s.dense) {
         // The voxels the samplers can read inside the support box, plus their stencil reach.
         openvdb::CoordBBox box = valueVoxels;
@@ -293,6 +296,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
         c.topology = topology.get();
         // The sparse path's stencils; the dense path (and its shadow caches) read the copies.
         densityBricks = std::make_unique<LeafBricks>(volume.grid().tree(), &topology->mask().tree());
+        control.check();
         if (c.field) fieldBricks = std::make_unique<LeafBricks>(c.field->tree(), &topology->mask().tree());
         c.densityBricks = densityBricks.get();
         c.fieldBricks = fieldBricks.get();
@@ -308,6 +312,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
         }
     }
     const double setupSeconds = secondsSince(tSetup);
+    control.check();
 
     const bool aovs = !s.aovs.empty();
     const LightKind shadows = s.shadows == ShadowMode::Cache ? LightKind::Cached : LightKind::Exact;
@@ -321,6 +326,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
         result.stats = runEmissionAbsorption(c, effects, s.quadrature, aovs);
     }
     result.stats.seconds = secondsSince(t0);
+    control.check();  // the kernel skipped its remaining tiles: the image is incomplete
     result.stats.setupSeconds = setupSeconds;
     result.stats.threads = threads;
     result.stats.effects = effects.describe(scene);
@@ -350,7 +356,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const ProgressC
 } // namespace
 
 RenderResult
-render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback& progress)
+render(const VolumeScene& scene, const RenderSettings& s, const RenderControl& control)
 {
     validate(s);
     const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
@@ -358,7 +364,7 @@ render(const VolumeScene& scene, const RenderSettings& s, const ProgressCallback
     // copies) would otherwise take every core whatever the settings' thread count says.
     tbb::task_arena arena(threads);
     RenderResult result;
-    arena.execute([&] { result = renderInArena(scene, s, progress, threads); });
+    arena.execute([&] { result = renderInArena(scene, s, control, threads); });
     return result;
 }
 

@@ -24,6 +24,7 @@ struct RenderResult {
 /// density grid's shortest voxel edge. AOV layers named in settings.aovs are added to the
 /// image (kernel.cpp names their channels).
 /// @throw InputError for invalid settings or a model the chosen rule cannot integrate.
-RenderResult render(const VolumeScene& scene, const RenderSettings& settings, const ProgressCallback& progress = {});
+/// @throw RenderCancelled if @a control's token is raised before it ends.
+RenderResult render(const VolumeScene& scene, const RenderSettings& settings, const RenderControl& control = {});
 
 } // namespace zeta

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "render/image_parts.h"
 #include "vdb/lazy_voxel_cache.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/leaf_occupancy.h"
@@ -17,6 +18,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -406,6 +408,7 @@ validate(const VdbRenderSettings& s)
     if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide) {
         fail("--res " + str(s.width) + "x" + str(s.height) + ": each side must be 1 to " + str(kMaxImageSide));
     }
+    if (s.crop) checkCrop(*s.crop, s.width, s.height);
     if (s.threads < 0 || s.threads > kMaxThreads) {
         fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
     }
@@ -415,14 +418,15 @@ namespace {
 
 /// renderVdbRenderModel(), inside the task arena of the settings' thread count.
 Image
-renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats, int threads)
+renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const RenderControl& control,
+              RenderStats* stats, int threads)
 {
-    Image image(s.width, s.height);
+    Image image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
     RenderStats total;
     total.threads = threads;
     // VolumeRayIntersector refuses an empty tree (so does vdb_render); nothing shows.
     if (grid.empty()) {
-        total.rays = std::uint64_t(s.width) * std::uint64_t(s.height);
+        total.rays = image.rgba.size() / 4;
         if (stats) *stats = total;
         return image;
     }
@@ -459,14 +463,21 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, Render
     total.setupSeconds = secondsSince(t0);
 
     const auto t1 = Clock::now();
-    tbb::parallel_for(tbb::blocked_range<int>(0, s.height), [&](const tbb::blocked_range<int>& rows) {
+    control.check();
+    const PixelRect& w = image.window;
+    std::atomic<int> rowsDone{0};
+    tbb::parallel_for(tbb::blocked_range<int>(w.y0, w.y1), [&](const tbb::blocked_range<int>& rows) {
         Tracer& tracer = tracers.local();
         for (int j = rows.begin(); j < rows.end(); ++j) {
-            for (int i = 0; i < s.width; ++i) {
+            for (int i = w.x0; i < w.x1; ++i) {
+                // A cancelled render skips its remaining pixels, then throws below.
+                if (control.cancelled()) return;
                 tracer.tracePixel(medium, camera->getRay(std::size_t(i), std::size_t(j)), grid, image.pixel(i, j));
             }
+            control.report(double(++rowsDone) / w.height());
         }
     });
+    control.check();
     total.seconds = secondsSince(t1);
     for (const Tracer& tracer : tracers) total += tracer.stats;
     if (stats) *stats = total;
@@ -476,7 +487,8 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, Render
 } // namespace
 
 Image
-renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats)
+renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, RenderStats* stats,
+                     const RenderControl& control)
 {
     validate(s);
     const openvdb::math::MapBase& map = *grid.transform().baseMap();
@@ -487,7 +499,7 @@ renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s,
     // Why setup inside the arena too: the bricks' parallel fill would otherwise take every core.
     tbb::task_arena arena(threads);
     Image image;
-    arena.execute([&] { image = renderInArena(grid, s, stats, threads); });
+    arena.execute([&] { image = renderInArena(grid, s, control, stats, threads); });
     return image;
 }
 

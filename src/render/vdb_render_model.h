@@ -52,6 +52,7 @@
 ///   trilinear blend of the eight voxels' shadow depths.
 
 #include "render/image.h"
+#include "render/render_control.h"
 #include "render/render_stats.h"
 
 #include <openvdb/openvdb.h>
@@ -106,6 +107,8 @@ struct VdbRenderSettings {
     double farPlane = std::numeric_limits<float>::max();  ///< planar depth, world units
     int width = 1920, height = 1080;
     int threads = 0;  ///< worker threads; 0 = all cores
+    /// Render only these pixels (a farm tile); see RenderSettings::crop.
+    std::optional<PixelRect> crop;
 };
 
 /// @brief Render @a grid as vdb_render would (see the file comment for what differs).
@@ -113,10 +116,11 @@ struct VdbRenderSettings {
 /// evaluations), shadowSamples, terminated (primary rays stopped by the cutoff), seconds
 /// (marching), setupSeconds (intersector and camera) and threads. The image is the same for
 /// any thread count.
+/// @a control reports the fraction of rows done and may cancel.
 /// @throw InputError for invalid settings, non-uniform or non-linear voxels, or a camera
-/// that cannot aim at its target.
+/// that cannot aim at its target; RenderCancelled if @a control's token is raised.
 Image renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s,
-                           RenderStats* stats = nullptr);
+                           RenderStats* stats = nullptr, const RenderControl& control = {});
 
 /// @brief Refuse impossible values: InputError naming the option (--absorb, --step, ...).
 void validate(const VdbRenderSettings& s);

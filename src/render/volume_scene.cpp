@@ -29,12 +29,9 @@ positive(const openvdb::Vec3d& v)
 /// The vec3 grid @a selector of @a file as float colours, checked: same index space as the
 /// density, every value finite and >= 0.
 openvdb::Vec3SGrid::Ptr
-loadColorGrid(const std::string& file, const std::string& selector, const DensityVolume& density)
+colorGridOf(const openvdb::GridBase::Ptr& base, const std::string& label, const std::string& type,
+            const DensityVolume& density)
 {
-    const GridCatalog catalog(file);
-    const CatalogEntry& entry = catalog.find(selector);
-    const std::string label = file + ":" + entry.name;
-    const openvdb::GridBase::Ptr base = catalog.read(entry);
     openvdb::Vec3SGrid::Ptr grid;
     if (auto s = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base)) {
         grid = s->deepCopy();
@@ -55,7 +52,7 @@ loadColorGrid(const std::string& file, const std::string& selector, const Densit
         }
         grid->setTransform(d->transform().copy());
     } else {
-        throw InputError(label + ": a colour grid must hold vec3 values, this one holds " + entry.type);
+        throw InputError(label + ": a colour grid must hold vec3 values, this one holds " + type);
     }
     if (grid->transform() != density.grid().transform()) {
         throw InputError(label + ": its transform differs from that of the density grid " + density.label() +
@@ -72,6 +69,22 @@ loadColorGrid(const std::string& file, const std::string& selector, const Densit
         }
     }
     return grid;
+}
+
+openvdb::Vec3SGrid::Ptr
+loadColorGrid(const std::string& file, const std::string& selector, const DensityVolume& density)
+{
+    const GridCatalog catalog(file);
+    const CatalogEntry& entry = catalog.find(selector);
+    return colorGridOf(catalog.read(entry), file + ":" + entry.name, entry.type, density);
+}
+
+/// The grid's name, or "in-memory GRID" where it has none, for messages.
+std::string
+memoryLabel(const openvdb::GridBase::Ptr& grid, const char* role)
+{
+    const std::string name = grid->getName();
+    return name.empty() ? std::string("in-memory ") + role + " grid" : name;
 }
 
 } // namespace
@@ -100,28 +113,58 @@ VolumeScene::load(const Scene& scene)
         const std::string& selector = b.emission ? *b.emission : *b.temperature;
         vs.field.emplace(DensityVolume::load(b.file, selector, policy));
         vs.fieldRole = b.emission ? FieldRole::Emission : FieldRole::Temperature;
-        // Why one index space: the field is sampled at the density's index positions.
-        if (vs.field->grid().transform() != vs.density.grid().transform()) {
-            throw InputError(vs.field->label() + ": its transform differs from that of the density grid " +
-                             vs.density.label() + "; zeta samples both in one index space");
-        }
     }
     if (b.color) vs.color = loadColorGrid(b.file, *b.color, vs.density);
+    vs.finish(scene);
+    return vs;
+}
+
+VolumeScene
+VolumeScene::fromGrids(const Scene& scene, const VolumeGrids& grids)
+{
+    const VolumeBinding& b = scene.volume;
+    if (!grids.density) throw InputError("in-memory grids: no density grid given");
+    const BadVoxelPolicy policy = b.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse;
+    VolumeScene vs{DensityVolume::fromGrid(grids.density, memoryLabel(grids.density, "density"), policy, b.fromLevelSet)};
+    if (grids.emission && grids.temperature) {
+        throw InputError(memoryLabel(grids.emission, "emission") + ", " + memoryLabel(grids.temperature, "temperature") +
+                         ": give either an emission grid or a temperature grid, not both");
+    }
+    if (const openvdb::GridBase::Ptr& field = grids.emission ? grids.emission : grids.temperature) {
+        const char* role = grids.emission ? "emission" : "temperature";
+        vs.field.emplace(DensityVolume::fromGrid(field, memoryLabel(field, role), policy));
+        vs.fieldRole = grids.emission ? FieldRole::Emission : FieldRole::Temperature;
+    }
+    if (grids.color) {
+        vs.color = colorGridOf(grids.color, memoryLabel(grids.color, "colour"), grids.color->valueType(), vs.density);
+    }
+    vs.finish(scene);
+    return vs;
+}
+
+void
+VolumeScene::finish(const Scene& scene)
+{
+    const VolumeBinding& b = scene.volume;
+    // Why one index space: the field is sampled at the density's index positions.
+    if (field && field->grid().transform() != density.grid().transform()) {
+        throw InputError(field->label() + ": its transform differs from that of the density grid " +
+                         density.label() + "; zeta samples both in one index space");
+    }
     if (b.transform) {
-        vs.density.applyWorldTransform(*b.transform);
-        if (vs.field) vs.field->applyWorldTransform(*b.transform);
-        if (vs.color) {
-            auto transform = vs.color->transform().copy();
+        density.applyWorldTransform(*b.transform);
+        if (field) field->applyWorldTransform(*b.transform);
+        if (color) {
+            auto transform = color->transform().copy();
             transform->postMult(*b.transform);
-            vs.color->setTransform(transform);
+            color->setTransform(transform);
         }
     }
-    vs.medium = scene.medium;
-    vs.transferFunction = scene.transferFunction;
-    vs.lights = scene.lights;
-    vs.ambient = scene.ambient;
-    vs.validate();
-    return vs;
+    medium = scene.medium;
+    transferFunction = scene.transferFunction;
+    lights = scene.lights;
+    ambient = scene.ambient;
+    validate();
 }
 
 void

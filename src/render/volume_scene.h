@@ -25,6 +25,17 @@ struct EffectSet {
     std::string describe(const struct VolumeScene& scene) const;
 };
 
+/// @brief Grids already in memory standing in for a VolumeBinding's file and selectors.
+/// @details All must share the density grid's index space (the same transform); they are
+/// shared, not copied, except where a conversion (double to float, level set to fog,
+/// sanitizing, a binding's transform) needs a copy. The caller's grids are never modified.
+struct VolumeGrids {
+    openvdb::GridBase::Ptr density;      ///< scalar (float or double) grid; required
+    openvdb::GridBase::Ptr emission;     ///< scalar grid: emission, as VolumeBinding::emission
+    openvdb::GridBase::Ptr temperature;  ///< scalar grid: through the medium's blackbody mapping
+    openvdb::GridBase::Ptr color;        ///< vec3 grid: the medium's colour, as VolumeBinding::color
+};
+
 /// @brief The density grid, an optional emission or temperature grid in the same index
 /// space, and the optical model (Scene's medium, transfer function, lights, ambient).
 struct VolumeScene {
@@ -51,6 +62,11 @@ struct VolumeScene {
     ///        whose transform differs from the density grid's, both emission and temperature).
     static VolumeScene load(const Scene& scene);
 
+    /// @brief The grids @a grids in place of the file @a scene binds; scene.volume's
+    /// fromLevelSet, sanitize and transform apply, its file and selectors are not read.
+    /// @throw InputError naming the grid for any problem (as load()).
+    static VolumeScene fromGrids(const Scene& scene, const VolumeGrids& grids);
+
     /// @brief Check the optical model: finite, non-negative coefficients, |g| < 1, lights
     /// with finite, non-zero directions. @throw InputError naming the quantity.
     void validate() const;
@@ -60,6 +76,11 @@ struct VolumeScene {
 
     /// Index box of the voxels that carry a value in the density or the field grid.
     openvdb::CoordBBox valueVoxels() const;
+
+private:
+    /// load() and fromGrids() once the grids are in: one index space, the binding's
+    /// transform, the optical model, validate().
+    void finish(const Scene& scene);
 };
 
 } // namespace zeta
