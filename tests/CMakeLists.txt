@@ -42,12 +42,28 @@ add_executable(zeta_cli_tests
   cli/cli_test.cpp
   cli/scene_cli_test.cpp
   cli/convert_cli_test.cpp
+  cli/pipeline_cli_test.cpp
 )
 target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)
 add_dependencies(zeta_cli_tests zeta)
 target_compile_definitions(zeta_cli_tests PRIVATE
   ZETA_EXE="$<TARGET_FILE:zeta>"
+  ZETA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
   ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(zeta_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The Python module's tests, in pytest under the python3 the module is built for.
+if(ZETA_PYTHON_MODULE_DIR)
+  add_test(NAME Python.ZetaModule COMMAND ${ZETA_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.ZetaModule PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${ZETA_PYTHON_MODULE_DIR};ZETA_SHARED_ASSETS=${PROJECT_SOURCE_DIR}/../shared/assets/real")
+endif()
+
+# cmake --install into a fresh prefix, then a consumer project finds it with find_package.
+add_test(NAME Install.ConsumerFindsZetaWithFindPackage
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -DPYTHON=${ZETA_PYTHON}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
+set_tests_properties(Install.ConsumerFindsZetaWithFindPackage PROPERTIES TIMEOUT 600)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages zeta needs to build, test, benchmark (time: GNU time's -v for
-# peak memory; libbenchmark-dev: Google Benchmark) and compare with vdb_render.
+# peak memory; libbenchmark-dev: Google Benchmark) and compare with vdb_render; the Python
+# module (pybind11-dev; libboost-python-dev to take python3-openvdb's grids; pytest) and the
+# farm recipe's GNU parallel.
 # Quiet and quick when everything is already present; uses apt-get otherwise.
 set -euo pipefail
 
@@ -13,6 +15,8 @@ packages=(
   libopenvdb-tools
   python3-matplotlib
   time libbenchmark-dev
+  pybind11-dev libboost-python-dev python3-dev python3-openvdb python3-numpy python3-pytest
+  parallel
 )
 
 missing=()

@@ -11,9 +11,25 @@ namespace zeta::cli {
 namespace {
 
 struct MergeArgs {
-    std::string output;
+    std::string output, frames;
     std::vector<std::string> parts;
 };
+
+/// Merges @a parts into @a output.
+void
+merge(const std::string& output, const std::vector<std::string>& partPaths)
+{
+    if (std::filesystem::path(output).extension() != ".exr") {
+        throw InputError("-o " + output + ": zeta merge writes an .exr");
+    }
+    checkOutputs({Output{output, {}}}, partPaths);
+    std::vector<Image> parts;
+    for (const std::string& path : partPaths) parts.push_back(readExr(path));
+    const Image whole = mergeParts(parts, partPaths);
+    writeExr(whole, output);
+    std::cout << "zeta: merged " << parts.size() << " parts into " << output << " (" << whole.width << "x"
+              << whole.height << ")\n";
+}
 
 } // namespace
 
@@ -25,17 +41,19 @@ addMergeCommand(CLI::App& app)
         "merge", "Stitch EXR parts (--crop / --tile renders) into the whole image, bit-identical to a full render");
     cmd->add_option("-o,--output", args->output, "The whole image, .exr")->required();
     cmd->add_option("parts", args->parts, "The parts, .exr, covering every pixel once")->required();
+    cmd->add_option("--frames", args->frames,
+                    "Merge frames FIRST-LAST[:STEP] (or N): the output and every part hold a frame pattern "
+                    "(####, %04d or $F4)");
     return [args] {
-        checkOutputs({Output{args->output, {}}}, args->parts);
-        if (std::filesystem::path(args->output).extension() != ".exr") {
-            throw InputError("-o " + args->output + ": zeta merge writes an .exr");
+        if (args->frames.empty()) return merge(args->output, args->parts);
+        if (!hasFramePattern(args->output)) {
+            throw InputError("-o " + args->output + ": --frames needs a frame pattern (####, %04d or $F4)");
         }
-        std::vector<Image> parts;
-        for (const std::string& path : args->parts) parts.push_back(readExr(path));
-        const Image whole = mergeParts(parts, args->parts);
-        writeExr(whole, args->output);
-        std::cout << "zeta: merged " << parts.size() << " parts into " << args->output << " (" << whole.width << "x"
-                  << whole.height << ")\n";
+        for (int f : FrameRange::parse(args->frames).frames()) {
+            std::vector<std::string> parts;
+            for (const std::string& p : args->parts) parts.push_back(framePath(p, f));
+            merge(framePath(args->output, f), parts);
+        }
     };
 }
 

@@ -28,7 +28,7 @@ struct RenderArgs {
     std::string output, png, model = "zeta", aov;
     std::string quadrature, zeta, shadows;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
-    std::string crop, tile, frames, missing = "error";
+    std::string crop, tile, frames, framingFrame, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
     bool skipExisting = false;
 };
@@ -267,6 +267,10 @@ runSequence(const RenderArgs& a, const RenderJob& job)
     options.range = FrameRange::parse(a.frames);
     options.skipExisting = a.skipExisting;
     options.skipMissing = a.missing == "skip";
+    if (!a.framingFrame.empty()) {
+        options.framingFrame = parseInt("--framing-frame", a.framingFrame, std::numeric_limits<int>::min(),
+                                        std::numeric_limits<int>::max());
+    }
     renderSequence(job, options, [&](const FrameReport& f) {
         std::cout << "frame " << f.frame << " (" << f.index + 1 << "/" << f.count << ") ";
         switch (f.status) {
@@ -296,7 +300,9 @@ run(const RenderArgs& a)
     const bool part = !a.crop.empty() || !a.tile.empty();
     if (part) checkPartOutputs(job.scene.outputs);
     if (!a.frames.empty()) return runSequence(a, job);
-    if (a.skipExisting || a.missing != "error") throw InputError("--skip-existing and --missing are options of --frames");
+    if (a.skipExisting || a.missing != "error" || !a.framingFrame.empty()) {
+        throw InputError("--skip-existing, --missing and --framing-frame are options of --frames");
+    }
 
     // Decide every output before any work, so a bad path costs nothing and writes nothing.
     checkOutputs(job.scene.outputs, {a.scene.input, job.scene.volume.file});
@@ -366,6 +372,9 @@ addRenderCommand(CLI::App& app)
                     "(####, %04d or $F4), replaced per frame");
     cmd->add_flag("--skip-existing", args->skipExisting,
                   "With --frames: leave frames whose outputs exist (resume an interrupted sequence)");
+    cmd->add_option("--framing-frame", args->framingFrame,
+                    "With --frames: the frame whose volume frames the automatic camera (default: the first); farm "
+                    "jobs rendering parts of a range give its first frame");
     cmd->add_option("--missing", args->missing,
                     "With --frames: a missing input frame is an error (default) or skipped")
         ->check(CLI::IsMember({"error", "skip"}));

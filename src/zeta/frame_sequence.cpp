@@ -156,14 +156,24 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
         }
     }
     const std::vector<int> frames = options.range.frames();
+    if (!options.skipMissing) {
+        for (int f : frames) {
+            const std::string input = framePath(job.scene.volume.file, f);
+            if (!exists(input)) {
+                throw InputError(input + ": frame " + str(f) + " of the sequence is missing (--missing skip renders "
+                                 "the others)");
+            }
+        }
+    }
 
-    // A framed camera, fixed on the range's first (present) frame.
+    // A framed camera, fixed on one frame for the whole range.
     RenderJob held = job;
     CameraSettings& camera = held.scene.settings.camera;
     if (job.model == Model::Zeta && (!camera.eye || !camera.lookat)) {
-        for (int f : frames) {
+        const std::vector<int> anchors = options.framingFrame ? std::vector<int>{*options.framingFrame} : frames;
+        for (int f : anchors) {
             const RenderJob first = jobOfFrame(job, f);
-            if (!exists(first.scene.volume.file) && options.skipMissing) continue;
+            if (!exists(first.scene.volume.file) && options.skipMissing && !options.framingFrame) continue;
             const VolumeScene volume = VolumeScene::load(first.scene);
             const RenderSettings& s = first.scene.settings;
             const Camera c = Camera::resolve(s.camera, worldBoxOf(volume.valueVoxels(), volume.density.grid().transform()),

@@ -6,6 +6,7 @@
 #include "zeta/render_job.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct SequenceOptions {
     FrameRange range;
     bool skipExisting = false;  ///< a frame whose every output exists is not rendered again
     bool skipMissing = false;   ///< a frame whose input is missing is reported, not an error
+    /// The frame whose volume frames an automatic camera; unset: the range's first (present)
+    /// frame. Farm jobs that each render part of a range name the range's first frame here,
+    /// so every job holds the camera one job for the whole range would.
+    std::optional<int> framingFrame;
 };
 
 /// @brief What became of one frame of a sequence.
@@ -50,9 +55,11 @@ struct FrameReport {
 /// @brief Render @a job's frames: job.scene.volume.file and every output path are frame
 /// patterns, replaced per frame; each frame's outputs are written (atomically) before the
 /// next frame starts, so a sequence stopped at any point resumes with skipExisting.
-/// @details Zeta model: a camera framed automatically is framed once, on the range's first
-/// frame (its first present one with skipMissing), and held for every frame, so frames line
-/// up and a resumed sequence renders what an uninterrupted one would. Worker threads are
+/// @details Zeta model: a camera framed automatically is framed once, on
+/// options.framingFrame or the range's first frame (its first present one with skipMissing),
+/// and held for every frame, so frames line up and a resumed sequence renders what an
+/// uninterrupted one would. Without skipMissing every input is checked before any frame
+/// renders. Worker threads are
 /// TBB's, kept between frames. @a onFrame is called on the calling thread after each frame.
 /// @throw InputError naming the first missing frame (unless skipMissing) or any bad input;
 ///        RenderCancelled when cancelled (frames already written stay).

@@ -1,0 +1,161 @@
+"""The `zeta` Python module: pyopenvdb grids in, NumPy arrays out, progress as a callable,
+the GIL released while rendering, Ctrl-C as a cancel, errors as exceptions.
+
+Run by ctest under Debian's /usr/bin/python3 (the one python3-openvdb installs into), with
+PYTHONPATH holding the built module.
+"""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pyopenvdb as vdb
+import pytest
+
+import zeta
+
+SMOKE = os.path.join(os.environ.get("ZETA_SHARED_ASSETS", ""), "smoke1.vdb")
+
+
+def cube_grid(half=8, value=0.5, name="density"):
+    """A cube of constant density, voxel by voxel."""
+    grid = vdb.FloatGrid(0.0)
+    grid.name = name
+    acc = grid.getAccessor()
+    for i in range(-half, half):
+        for j in range(-half, half):
+            for k in range(-half, half):
+                acc.setValueOn((i, j, k), value)
+    return grid
+
+
+def test_a_pyopenvdb_grid_renders_bit_for_bit_as_its_file(tmp_path):
+    grid = cube_grid()
+    path = str(tmp_path / "cube.vdb")
+    vdb.write(path, grids=[grid])
+    from_file = zeta.render(path, res=(40, 30))
+    from_memory = zeta.render(grid, res=(40, 30))
+    assert from_memory["image"].shape == (30, 40, 4)
+    assert from_memory["image"].dtype == np.float32
+    assert np.array_equal(from_file["image"], from_memory["image"])
+    assert from_memory["image"][..., 3].max() > 0.5
+
+
+def test_aovs_stats_and_crop():
+    grid = cube_grid()
+    whole = zeta.render(grid, res=(40, 30), aovs=["transmittance", "depth"])
+    assert sorted(whole["aovs"]) == ["depth.Z", "depth_mean.Z", "transmittance.B", "transmittance.G", "transmittance.R"]
+    assert whole["aovs"]["depth.Z"].shape == (30, 40)
+    assert whole["stats"]["samples"] > 0 and whole["stats"]["rays"] == 1200
+    part = zeta.render(grid, res=(40, 30), aovs=["transmittance", "depth"], crop=(5, 7, 25, 19))
+    assert part["window"] == (5, 7, 25, 19)
+    assert np.array_equal(part["image"], whole["image"][7:19, 5:25])
+    band = zeta.render(grid, res=(40, 30), tile=(1, 3))
+    assert np.array_equal(band["image"], whole["image"][10:20])
+
+
+def test_a_dict_binds_density_and_emission_grids():
+    density = cube_grid()
+    emission = cube_grid(value=2.0, name="heat")
+    dark = zeta.render({"density": density}, res=(20, 15), emission=(0, 0, 0))
+    lit = zeta.render({"density": density, "emission": emission}, res=(20, 15), emission=(0, 0, 0))
+    assert dark["image"][..., :3].max() == 0.0
+    assert lit["image"][..., :3].max() > 0.1
+
+
+def test_the_vdb_render_model():
+    result = zeta.render(cube_grid(), model="vdb_render", res=(32, 24), translate=(0, 0, 40))
+    assert result["image"].shape == (24, 32, 4)
+    assert result["stats"]["shadow_samples"] > 0
+
+
+def test_progress_is_called_and_reaches_one():
+    seen = []
+    zeta.render(cube_grid(), res=(64, 48), progress=seen.append)
+    assert seen and seen[-1] == 1.0
+    assert all(0.0 <= f <= 1.0 for f in seen)
+    assert seen == sorted(seen)
+
+
+def test_the_gil_is_released_while_rendering():
+    """Another Python thread keeps running during a render of a second or so."""
+    ticks = []
+    stop = threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=tick)
+    thread.start()
+    t0 = time.monotonic()
+    zeta.render(cube_grid(half=24), res=(320, 240), step=0.05, threads=1)
+    t1 = time.monotonic()
+    stop.set()
+    thread.join()
+    during = [t for t in ticks if t0 < t < t1]
+    assert t1 - t0 > 0.2, "the render is too quick to tell"
+    assert len(during) > 10
+
+
+def test_an_exception_in_progress_stops_the_render():
+    def fail(fraction):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        zeta.render(cube_grid(half=24), res=(320, 240), step=0.05, progress=fail)
+
+
+def test_ctrl_c_cancels_with_keyboard_interrupt(tmp_path):
+    script = tmp_path / "render.py"
+    script.write_text(textwrap.dedent("""
+        import sys, time, pyopenvdb as vdb, zeta
+        grid = vdb.FloatGrid(0.0)
+        acc = grid.getAccessor()
+        for i in range(-24, 24):
+            for j in range(-24, 24):
+                for k in range(-24, 24):
+                    acc.setValueOn((i, j, k), 0.5)
+        print("rendering", flush=True)
+        t0 = time.monotonic()
+        try:
+            zeta.render(grid, res=(1280, 960), step=0.01)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted", time.monotonic(), flush=True)
+    """))
+    env = dict(os.environ)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True, env=env)
+    assert proc.stdout.readline().strip() == "rendering"
+    time.sleep(0.5)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=30)
+    words = out.split()
+    assert words[0] == "interrupted", out
+    assert float(words[1]) - sent < 0.5, "Ctrl-C took too long to stop the render"
+
+
+def test_bad_input_raises_errors_naming_it():
+    grid = cube_grid()
+    with pytest.raises(zeta.InputError, match="--step"):
+        zeta.render(grid, step=-1.0)
+    with pytest.raises(zeta.InputError, match="missing.vdb"):
+        zeta.render("/nonexistent/missing.vdb")
+    with pytest.raises(TypeError, match="bogus"):
+        zeta.render(grid, bogus=1)
+    with pytest.raises(TypeError, match="pyopenvdb"):
+        zeta.render(42)
+    assert issubclass(zeta.InputError, ValueError)
+
+
+@pytest.mark.skipif(not os.path.exists(SMOKE), reason="needs ../shared/assets/real/smoke1.vdb")
+def test_a_real_file_by_path():
+    result = zeta.render(SMOKE, res=(32, 24))
+    assert 0.01 < result["image"][..., 3].mean() < 0.99
+    assert "smoke1.vdb" in result["stats"]["grid"]
