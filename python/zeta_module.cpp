@@ -293,6 +293,8 @@ py::dict
 renderPy(const py::object& source, const std::optional<py::function>& progress, const py::kwargs& kwargs)
 {
     Settings k(kwargs);
+    const CancelToken* userToken = nullptr;
+    if (auto c = k.take("cancel")) userToken = c->cast<const CancelToken*>();
     VolumeGrids grids;
     bool fromMemory = false;
     const RenderJob job = jobOf(source, k, grids, fromMemory);
@@ -326,6 +328,7 @@ renderPy(const py::object& source, const std::optional<py::function>& progress, 
                 if (cv.wait_for(lock, kPollInterval, [&] { return done; })) break;
             }
             if (stopped) continue;
+            if (userToken && userToken->cancelled()) token.cancel();
             py::gil_scoped_acquire acquire;
             try {
                 // Ctrl-C sets KeyboardInterrupt here; the render is told to stop, then joined.
@@ -365,6 +368,14 @@ PYBIND11_MODULE(zeta, module)
     openvdb::initialize();
     module.attr("__version__") = zeta::kVersion;
     py::register_exception<zeta::InputError>(module, "InputError", PyExc_ValueError);
+    py::register_exception<zeta::RenderCancelled>(module, "Cancelled", PyExc_RuntimeError);
+    py::class_<zeta::CancelToken>(module, "CancelToken",
+                                  "Pass as render(..., cancel=token); token.cancel() from any thread stops the render "
+                                  "(it raises zeta.Cancelled)")
+        .def(py::init<>())
+        .def("cancel", &zeta::CancelToken::cancel)
+        .def("reset", &zeta::CancelToken::reset)
+        .def_property_readonly("cancelled", &zeta::CancelToken::cancelled);
     module.def("render", &renderPy, py::arg("source"), py::kw_only(), py::arg("progress") = py::none(),
                R"doc(Render a fog volume; returns {"image": HxWx4 float32 (RGB associated, A = 1 - T),
 "aovs": {name: HxW float32}, "stats": {...}, "window": (x0, y0, x1, y1)}.
@@ -373,6 +384,7 @@ source: a .vdb path, a .json scene file, a pyopenvdb grid (the density), or a di
 {"density": grid, "emission"|"temperature": grid, "color": grid}. Settings are keywords
 with the CLI's names and defaults (res=(w, h), step, extinction, scattering, emission,
 lights=[{"direction": (x, y, z)}], aovs=[...], crop, tile=(i, n), threads, model="vdb_render",
-...). progress(fraction) is called on this thread; Ctrl-C cancels (KeyboardInterrupt);
+...). progress(fraction) is called on this thread; cancel=zeta.CancelToken() stops the render
+when another thread calls token.cancel() (zeta.Cancelled); Ctrl-C cancels (KeyboardInterrupt);
 bad input raises zeta.InputError (a ValueError) naming what is wrong.)doc");
 }

@@ -58,10 +58,13 @@ integrateTiles(const KernelContext& c, const std::function<void(int, int, int, i
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& range) {
         RenderStats& s = stats.local();
         for (int tile = range.begin(); tile < range.end(); ++tile) {
-            // A cancelled render skips its remaining tiles; render() then throws.
-            if (c.control->cancelled()) return;
             const int x0 = w.x0 + (tile % tilesX) * kTileSize, y0 = w.y0 + (tile / tilesX) * kTileSize;
-            tileBody(x0, y0, std::min(x0 + kTileSize, w.x1), std::min(y0 + kTileSize, w.y1), s);
+            // Row by row, so a cancelled render stops within a row's work (a tile of a heavy
+            // lit render can take longer than the 100 ms a caller may wait); render() throws.
+            for (int y = y0; y < std::min(y0 + kTileSize, w.y1); ++y) {
+                if (c.control->cancelled()) return;
+                tileBody(x0, y, std::min(x0 + kTileSize, w.x1), y + 1, s);
+            }
             const int n = ++done;
             c.control->report(double(n) / tiles);
         }

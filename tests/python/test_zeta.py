@@ -159,3 +159,21 @@ def test_a_real_file_by_path():
     result = zeta.render(SMOKE, res=(32, 24))
     assert 0.01 < result["image"][..., 3].mean() < 0.99
     assert "smoke1.vdb" in result["stats"]["grid"]
+
+
+def test_a_cancel_token_stops_a_render_from_another_thread():
+    token = zeta.CancelToken()
+    threading.Timer(0.2, token.cancel).start()
+    t0 = time.monotonic()
+    with pytest.raises(zeta.Cancelled):
+        zeta.render(cube_grid(half=24), res=(1280, 960), step=0.01, cancel=token)
+    assert time.monotonic() - t0 < 0.2 + 0.5
+    assert token.cancelled
+
+
+def test_the_pipeline_example_renders_with_progress_and_a_cancel():
+    example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python_pipeline.py")
+    out = subprocess.run([sys.executable, example], capture_output=True, text=True, timeout=120, check=True).stdout
+    assert "progress 100%" in out, out
+    assert "rendered 320x240" in out, out
+    assert out.strip().endswith("cancelled"), out
