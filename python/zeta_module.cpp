@@ -13,6 +13,7 @@
 #include <boost/python.hpp>
 
 #include "core/error.h"
+#include "core/file_name.h"
 #include "scene/scene_file.h"
 #include "zeta/zeta.h"
 
@@ -122,7 +123,7 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
     fromMemory = !py::isinstance<py::str>(source);
     if (!fromMemory) {
         const std::string path = source.cast<std::string>();
-        const bool sceneFile = path.size() > 5 && path.substr(path.size() - 5) == ".json";
+        const bool sceneFile = hasExtension(path, ".json");
         if (sceneFile) {
             job.scene = loadSceneFile(path);
             job.sceneFile = path;
@@ -184,6 +185,7 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
         if (k.take("fov", fov)) v.fov = fov;
         std::string shadows = "exact";
         k.take("shadows", shadows);
+        if (shadows != "exact" && shadows != "cache") throw py::value_error("shadows: 'exact' or 'cache'");
         v.shadowCache = shadows == "cache";
         return job;
     }
@@ -220,14 +222,20 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
         s.sampler = text == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
     }
     if (k.take("quadrature", text)) {
-        s.quadrature = text == "max" ? Quadrature::Max : text == "exact" ? Quadrature::Exact
-                     : text == "linear" ? Quadrature::Linear : Quadrature::Riemann;
         if (text != "max" && text != "exact" && text != "linear" && text != "riemann") {
             throw py::value_error("quadrature: 'riemann', 'max', 'exact' or 'linear'");
         }
+        s.quadrature = text == "max" ? Quadrature::Max : text == "exact" ? Quadrature::Exact
+                     : text == "linear" ? Quadrature::Linear : Quadrature::Riemann;
     }
-    if (k.take("zeta", text)) s.zeta = text == "exact" ? ZetaMode::Exact : ZetaMode::Table;
-    if (k.take("shadows", text)) s.shadows = text == "cache" ? ShadowMode::Cache : ShadowMode::Exact;
+    if (k.take("zeta", text)) {
+        if (text != "table" && text != "exact") throw py::value_error("zeta: 'table' or 'exact'");
+        s.zeta = text == "exact" ? ZetaMode::Exact : ZetaMode::Table;
+    }
+    if (k.take("shadows", text)) {
+        if (text != "exact" && text != "cache") throw py::value_error("shadows: 'exact' or 'cache'");
+        s.shadows = text == "cache" ? ShadowMode::Cache : ShadowMode::Exact;
+    }
     k.take("table_size", s.tableSize);
     k.take("step", s.stepVoxels);
     k.take("shadow_step", s.shadowStepVoxels);

@@ -1,8 +1,8 @@
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "zeta/zeta.h"
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -19,7 +19,7 @@ struct MergeArgs {
 void
 merge(const std::string& output, const std::vector<std::string>& partPaths)
 {
-    if (std::filesystem::path(output).extension() != ".exr") {
+    if (!hasExtension(output, ".exr")) {
         throw InputError("-o " + output + ": zeta merge writes an .exr");
     }
     checkOutputs({Output{output, {}}}, partPaths);

@@ -4,6 +4,7 @@
 #include "cli/scene_options.h"
 #include "cli/vdb_render_options.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "zeta/zeta.h"
 
 #include <algorithm>
@@ -32,17 +33,6 @@ struct RenderArgs {
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
     bool skipExisting = false;
 };
-
-bool
-endsWith(std::string s, std::string suffix)
-{
-    auto lower = [](std::string& t) {
-        std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    };
-    lower(s);
-    lower(suffix);
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 /// The comma-separated --aov list.
 std::vector<std::string>
@@ -83,8 +73,8 @@ toScene(const RenderArgs& a)
     if (a.dense) s.dense = true;
 
     // -o replaces the scene file's outputs; --aov names the layers of its EXR.
-    if (!a.png.empty() && !endsWith(a.png, ".png")) throw InputError("--png " + a.png + ": must end in .png");
-    if (!a.png.empty() && endsWith(a.output, ".png")) {
+    if (!a.png.empty() && !hasExtension(a.png, ".png")) throw InputError("--png " + a.png + ": must end in .png");
+    if (!a.png.empty() && hasExtension(a.output, ".png")) {
         throw InputError("-o " + a.output + " and --png " + a.png + ": give one PNG output");
     }
     if (!a.aov.empty() && a.output.empty()) {
@@ -134,7 +124,7 @@ void
 checkPartOutputs(const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
-        if (!endsWith(out.path, ".exr")) {
+        if (!hasExtension(out.path, ".exr")) {
             throw InputError("-o " + out.path + ": a --crop or --tile part must be an .exr (zeta merge stitches them)");
         }
     }

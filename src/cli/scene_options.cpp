@@ -2,6 +2,7 @@
 
 #include "cli/option_parsing.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "scene/scene_file.h"
 
 #include <algorithm>
@@ -28,9 +29,7 @@ warnSanitized(const DensityVolume& volume)
 bool
 isSceneFile(const std::string& path)
 {
-    std::string ext = path.size() >= 5 ? path.substr(path.size() - 5) : "";
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".json";
+    return hasExtension(path, ".json");
 }
 
 void

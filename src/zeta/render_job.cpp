@@ -1,6 +1,7 @@
 #include "zeta/render_job.h"
 
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/format.h"
 #include "render/error_estimate.h"
 #include "render/image_io.h"
@@ -15,17 +16,6 @@
 namespace zeta {
 
 namespace {
-
-bool
-endsWith(std::string s, std::string suffix)
-{
-    auto lower = [](std::string& t) {
-        std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    };
-    lower(s);
-    lower(suffix);
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 void
 noteSanitized(const DensityVolume& volume, std::vector<std::string>& warnings)
@@ -179,8 +169,8 @@ void
 checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs)
 {
     for (const Output& out : outputs) {
-        const bool exr = endsWith(out.path, ".exr");
-        if (!exr && !endsWith(out.path, ".png")) {
+        const bool exr = hasExtension(out.path, ".exr");
+        if (!exr && !hasExtension(out.path, ".png")) {
             throw InputError("-o " + out.path + ": the output must end in .exr or .png");
         }
         if (!exr && !out.aovs.empty()) throw InputError("--aov: " + out.path + " is a PNG, which holds RGBA only");
@@ -198,7 +188,7 @@ void
 writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
-        if (endsWith(out.path, ".exr")) {
+        if (hasExtension(out.path, ".exr")) {
             writeExr(withLayers(output.image, out.aovs), out.path);
         } else {
             writePng(output.image, out.path);
