@@ -21,8 +21,32 @@ find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# tools/test.sh --sanitize: every target built with the sanitizers named (address,undefined or
+# thread); any report fails the test that triggered it. The Python module and the install test
+# are left out (they would need the sanitizer runtime preloaded into python and the consumer).
+set(ZETA_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
+if(ZETA_SANITIZE)
+  add_compile_options(-fsanitize=${ZETA_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${ZETA_SANITIZE})
+endif()
+
+# tools/fuzz.sh: clang's libFuzzer with ASan and UBSan over every target.
+option(ZETA_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+if(ZETA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ZETA_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
-add_subdirectory(python)
+if(ZETA_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(NOT ZETA_SANITIZE AND NOT ZETA_FUZZ)
+  add_subdirectory(python)
+endif()
 
 # Google Benchmark (Debian's libbenchmark-dev) is optional: without it there are no micro-benchmarks.
 find_package(benchmark QUIET)

@@ -26,6 +26,7 @@ add_library(zeta_lib SHARED
   render/kernels_transfer_function.cpp
   render/shadow_cache.cpp
   render/renderer.cpp
+  render/render_budget.cpp
   render/reference.cpp
   render/error_estimate.cpp
   render/vdb_render_model.cpp
@@ -60,6 +61,7 @@ add_library(zeta_cli STATIC
   cli/cloud_command.cpp
   cli/convert_command.cpp
   cli/merge_command.cpp
+  cli/interrupts.cpp
   cli/progress_bar.cpp
   cli/vdb_render_options.cpp
 )

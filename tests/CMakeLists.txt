@@ -25,6 +25,7 @@ add_executable(zeta_tests
   scene/scene_file_test.cpp
   generate/fractal_cloud_test.cpp
   render/image_parts_test.cpp
+  render/render_budget_test.cpp
   zeta/render_api_test.cpp
   zeta/frame_sequence_test.cpp
 )
@@ -43,6 +44,8 @@ add_executable(zeta_cli_tests
   cli/scene_cli_test.cpp
   cli/convert_cli_test.cpp
   cli/pipeline_cli_test.cpp
+  cli/interrupt_cli_test.cpp
+  cli/corruption_cli_test.cpp
 )
 target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)
@@ -62,8 +65,10 @@ if(ZETA_PYTHON_MODULE_DIR)
 endif()
 
 # cmake --install into a fresh prefix, then a consumer project finds it with find_package.
+if(NOT ZETA_SANITIZE)
 add_test(NAME Install.ConsumerFindsZetaWithFindPackage
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -DPYTHON=${ZETA_PYTHON}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
 set_tests_properties(Install.ConsumerFindsZetaWithFindPackage PROPERTIES TIMEOUT 600)
+endif()

@@ -1,11 +1,45 @@
 #!/usr/bin/env bash
 # Quick start, part 2: install what is missing, build everything, run every test.
 # Exits non-zero if any test fails.
+#
+#   tools/test.sh                              Release build in build/, every test
+#   tools/test.sh --sanitize address,undefined ASan + UBSan build in build-asan/, every test
+#   tools/test.sh --sanitize thread            TSan build in build-tsan/, the threaded render tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+sanitize=""
+if [ "${1:-}" = "--sanitize" ]; then
+  sanitize="${2:?--sanitize needs address,undefined or thread}"
+  case "$sanitize" in
+    address,undefined|undefined,address|address|undefined) build=build-asan ;;
+    thread) build=build-tsan ;;
+    *) echo "tools/test.sh: --sanitize $sanitize: give address,undefined or thread" >&2; exit 2 ;;
+  esac
+elif [ $# -gt 0 ]; then
+  echo "tools/test.sh: unknown option $1 (see the comment at the top)" >&2; exit 2
+fi
+
 tools/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON >/dev/null
-cmake --build build -j"$(nproc)"
-cd build
-ctest --output-on-failure -j"$(nproc)"
+if [ -z "$sanitize" ]; then
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON >/dev/null
+  cmake --build build -j"$(nproc)"
+  cd build
+  ctest --output-on-failure -j"$(nproc)"
+  exit
+fi
+
+# Optimized with debug lines, so the sanitized suite stays within CI's time.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON -DZETA_SANITIZE="$sanitize" >/dev/null
+cmake --build "$build" -j"$(nproc)"
+cd "$build"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/../tools/tsan.supp"
+if [ "$sanitize" = thread ]; then
+  # The tests whose renders run on several threads: determinism, the API's progress and
+  # cancellation, the shadow caches filled by all threads, sequences.
+  ctest --output-on-failure -j"$(nproc)" -R 'Determinism|RenderApi|Sequence|Effects|LeafBricks|VdbRenderModel|Crop'
+else
+  ctest --output-on-failure -j"$(nproc)"
+fi

@@ -2,6 +2,8 @@
 /// @file commands.h
 /// @brief The CLI's subcommands: each registers its options and runs after parsing.
 
+#include "zeta/render_job.h"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -10,6 +12,10 @@ namespace zeta::cli {
 
 /// Registers `zeta render` on @a app; the returned action runs it (call only if selected).
 std::function<void()> addRenderCommand(CLI::App& app);
+/// Registers `zeta render`'s options; the returned action builds and validates the job the
+/// command line describes (reading a scene file it names) without loading the volume or
+/// rendering: the CLI fuzzer's target.
+std::function<RenderJob()> addRenderJobParser(CLI::App& app);
 /// Registers `zeta info`.
 std::function<void()> addInfoCommand(CLI::App& app);
 /// Registers `zeta study`: every rule, step and opacity mode timed against the reference.

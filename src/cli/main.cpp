@@ -2,12 +2,16 @@
 /// @brief The zeta command line: parse, run one subcommand, map errors to exit codes.
 ///
 /// Exit codes: 0 success, 2 bad input (one line on stderr, nothing written),
-/// 1 anything unexpected (also one line), or images beyond `zeta diff --tolerance`.
+/// 1 anything unexpected (also one line), or images beyond `zeta diff --tolerance`;
+/// 130 / 143 for a render stopped by SIGINT / SIGTERM (nothing partial written).
 
 #include "cli/commands.h"
+#include "cli/interrupts.h"
 #include "core/error.h"
+#include "vdb/grid_catalog.h"
 #include "zeta/version.h"
 
+#include <csignal>
 #include <iostream>
 #include <new>
 
@@ -39,6 +43,9 @@ main(int argc, char** argv)
         return 2;
     }
 
+    // A damaged file must not crash zeta: its first read runs in a child process.
+    zeta::setSandboxedReads(true);
+    zeta::cli::installInterruptHandlers();
     try {
         if (app.got_subcommand("render")) render();
         else if (app.got_subcommand("info")) info();
@@ -51,6 +58,11 @@ main(int argc, char** argv)
     } catch (const zeta::InputError& e) {
         std::cerr << "zeta: error: " << e.what() << "\n";
         return 2;
+    } catch (const zeta::RenderCancelled&) {
+        const int signal = zeta::cli::interruptSignal();
+        std::cerr << "zeta: stopped by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT")
+                  << ": the unfinished image was not written (finished frames of a sequence stay)\n";
+        return zeta::cli::exitCodeOfSignal(signal ? signal : SIGINT);
     } catch (const std::bad_alloc&) {
         std::cerr << "zeta: error: out of memory\n";
         return 1;

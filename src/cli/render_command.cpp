@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "cli/interrupts.h"
 #include "cli/option_parsing.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
@@ -144,6 +145,7 @@ printStats(const RenderOutput& r)
               << "skipped     " << std::setprecision(1) << 100.0 * s.skippedFraction()
               << "% of the ray length inside the volume's box\n"
               << "terminated  " << s.terminated << " rays (transmittance below the cut-off)\n"
+              << "capped      " << s.cappedRays << " rays at " << kMaxRaySamples << " samples (the per-ray cap)\n"
               << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
               << "integrate   " << s.seconds << " s on " << s.threads << " threads\n"
               << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
@@ -255,6 +257,7 @@ runSequence(const RenderArgs& a, const RenderJob& job)
 {
     SequenceOptions options;
     options.range = FrameRange::parse(a.frames);
+    const InterruptWatch watch;
     options.skipExisting = a.skipExisting;
     options.skipMissing = a.missing == "skip";
     if (!a.framingFrame.empty()) {
@@ -279,16 +282,24 @@ runSequence(const RenderArgs& a, const RenderJob& job)
             break;
         }
         std::cout.flush();
-    });
+    }, RenderControl({}, &interruptToken()));
+}
+
+/// The job the options describe, validated, before any file is read.
+RenderJob
+jobOf(const RenderArgs& a)
+{
+    checkModelOptions(a);
+    RenderJob job = a.model == "vdb_render" ? vdbRenderJob(a) : zetaJob(a);
+    if (!a.crop.empty() || !a.tile.empty()) checkPartOutputs(job.scene.outputs);
+    if (job.model == Model::VdbRender) validate(job.vdbRender);
+    return job;
 }
 
 void
 run(const RenderArgs& a)
 {
-    checkModelOptions(a);
-    const RenderJob job = a.model == "vdb_render" ? vdbRenderJob(a) : zetaJob(a);
-    const bool part = !a.crop.empty() || !a.tile.empty();
-    if (part) checkPartOutputs(job.scene.outputs);
+    const RenderJob job = jobOf(a);
     if (!a.frames.empty()) return runSequence(a, job);
     if (a.skipExisting || a.missing != "error" || !a.framingFrame.empty()) {
         throw InputError("--skip-existing, --missing and --framing-frame are options of --frames");
@@ -297,11 +308,14 @@ run(const RenderArgs& a)
     // Decide every output before any work, so a bad path costs nothing and writes nothing.
     checkOutputs(job.scene.outputs, {a.scene.input, job.scene.volume.file});
     RenderOutput result;
+    const InterruptWatch watch;
     {
         auto bar = std::make_shared<ProgressBar>();
-        result = render(job, RenderControl([bar](double f) { bar->update(f); }));
+        result = render(job, RenderControl([bar](double f) { bar->update(f); }, &interruptToken()));
     }
     writeOutputs(result, job.scene.outputs);
+    // A signal during the (atomic) write: the outputs are whole; stop with the signal's code.
+    if (interruptToken().cancelled()) throw RenderCancelled();
     printWarnings(result);
     if (a.stats) printStats(result);
     printWrote(job.scene.outputs, result);
@@ -309,10 +323,12 @@ run(const RenderArgs& a)
 
 } // namespace
 
-std::function<void()>
-addRenderCommand(CLI::App& app)
+namespace {
+
+/// Registers `zeta render` and its options on @a app, storing into @a args.
+void
+addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
 {
-    auto args = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand("render", "Render a fog volume or a scene file to OpenEXR (and/or PNG)");
     addSceneOptions(cmd, args->scene, RenderSettings{});
     cmd->add_option("-o,--output", args->output,
@@ -369,7 +385,24 @@ addRenderCommand(CLI::App& app)
                     "With --frames: a missing input frame is an error (default) or skipped")
         ->check(CLI::IsMember({"error", "skip"}));
     addVdbRenderOptions(cmd, args->vdb);
+}
+
+} // namespace
+
+std::function<void()>
+addRenderCommand(CLI::App& app)
+{
+    auto args = std::make_shared<RenderArgs>();
+    addRenderOptions(app, args);
     return [args] { run(*args); };
+}
+
+std::function<RenderJob()>
+addRenderJobParser(CLI::App& app)
+{
+    auto args = std::make_shared<RenderArgs>();
+    addRenderOptions(app, args);
+    return [args] { return jobOf(*args); };
 }
 
 } // namespace zeta::cli

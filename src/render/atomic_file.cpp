@@ -48,6 +48,40 @@ checkWritable(const std::string& path)
     if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0) throw InputError(path + ": file is not writable");
 }
 
+namespace {
+
+/// Longest temporary path a signal handler can be told about.
+constexpr std::size_t kMaxTempPath = 4096;
+char gTempPath[kMaxTempPath];
+std::atomic<bool> gWriting{false};
+
+/// Publishes @a tmp as the file being written while it lives.
+class TempInProgress {
+public:
+    explicit TempInProgress(const std::string& tmp)
+    {
+        if (tmp.size() >= kMaxTempPath) return;
+        std::memcpy(gTempPath, tmp.c_str(), tmp.size() + 1);
+        gWriting.store(true);
+        mPublished = true;
+    }
+    ~TempInProgress()
+    {
+        if (mPublished) gWriting.store(false);
+    }
+
+private:
+    bool mPublished = false;
+};
+
+} // namespace
+
+const char*
+temporaryFileInProgress()
+{
+    return gWriting.load() ? gTempPath : nullptr;
+}
+
 void
 writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write)
 {
@@ -58,6 +92,7 @@ writeAtomically(const std::string& path, const std::function<void(const std::str
     name += target.filename().string();
     name += ".zeta-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     const fs::path tmp = folderOf(path) / name;
+    const TempInProgress published(tmp.string());
     try {
         write(tmp.string());
         syncFile(tmp.string());

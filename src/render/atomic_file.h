@@ -16,4 +16,8 @@ void checkWritable(const std::string& path);
 /// and the exception propagates: no partial file is ever left under @a path.
 void writeAtomically(const std::string& path, const std::function<void(const std::string& tmpPath)>& write);
 
+/// @brief The temporary file a writeAtomically() is writing now, or null: for a signal
+/// handler that ends the process to unlink (async-signal-safe; the path stays valid).
+const char* temporaryFileInProgress();
+
 } // namespace zeta

@@ -13,6 +13,7 @@
 #include "integrate/scene_medium.h"
 #include "integrate/shadow_march.h"
 #include "render/camera.h"
+#include "render/render_budget.h"
 #include "render/render_control.h"
 #include "render/image.h"
 #include "render/shadow_cache.h"
@@ -109,6 +110,7 @@ struct PixelRay {
     WorldRay world;
     std::optional<RayLattice> lattice;
     double eyeDistance = 0.0;  ///< world distance from the eye to the lattice's t = 0
+    bool capped = false;       ///< its march was cut at kMaxRaySamples steps
 };
 
 inline PixelRay
@@ -122,6 +124,11 @@ pixelRay(const KernelContext& c, int i, int j)
         const double offset = c.jitter ? jitterOffset(c.seed, i, j) : c.offset;
         p.lattice = RayLattice{o + d * t0, d, t1 - t0, c.dt, offset};
         p.eyeDistance = t0;
+        // A march past the per-ray cap stops there; --stats counts such rays.
+        if (p.lattice->length > double(kMaxRaySamples) * c.dt) {
+            p.lattice->length = double(kMaxRaySamples) * c.dt;
+            p.capped = true;
+        }
     }
     return p;
 }
@@ -292,6 +299,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
                                                 w.aov);
                     }
                     detail::countRay(s, ray, r);
+                    s.cappedRays += pr.capped ? 1 : 0;
                 } else if constexpr (Aovs) {
                     w.aov.reset(0.0);
                 }

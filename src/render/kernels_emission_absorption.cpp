@@ -71,6 +71,7 @@ runGreyConstantSource(const KernelContext& c, MarchF&& march)
                             r = march(ray, WholeRay(ray.length), w.density, m);
                         }
                         detail::countRay(s, ray, r);
+                        s.cappedRays += pr.capped ? 1 : 0;
                     }
                     const openvdb::Vec3d rgb = r.C + c.I0 * r.T;
                     px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]), px[3] = float(r.alpha);

@@ -14,6 +14,7 @@ struct RenderStats {
     std::uint64_t shadowSamples = 0;  ///< density evaluations along shadow rays (and filling shadow caches)
     std::uint64_t spans = 0;       ///< spans walked (one per ray on the dense path)
     std::uint64_t terminated = 0;  ///< rays stopped early by --min-transmittance
+    std::uint64_t cappedRays = 0;  ///< rays whose march was cut at kMaxRaySamples (render_budget.h)
     double boxLength = 0.0;        ///< world ray length inside the support box, summed
     double spanLength = 0.0;       ///< of which inside spans
     double seconds = 0.0;          ///< integration wall time (after setup)
@@ -32,6 +33,7 @@ struct RenderStats {
         shadowSamples += o.shadowSamples;
         spans += o.spans;
         terminated += o.terminated;
+        cappedRays += o.cappedRays;
         boxLength += o.boxLength;
         spanLength += o.spanLength;
         return *this;

@@ -5,6 +5,7 @@
 #include "render/aov.h"
 #include "render/image_parts.h"
 #include "render/kernels.h"
+#include "render/render_budget.h"
 #include "render/shadow_cache.h"
 #include "scene/blackbody.h"
 #include "vdb/dense_grid.h"
@@ -191,6 +192,10 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     const DensityVolume& volume = scene.density;
     const openvdb::math::Transform& transform = volume.grid().transform();
     const openvdb::CoordBBox valueVoxels = scene.valueVoxels();
+    // Refuse what would need more memory or time than sensible before allocating any of it.
+    Image probe;  // 0 pixels: counts the AOV channels only
+    addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);
+    checkBudget(estimateBudget(scene, s, probe.layers.size()), s, machineMemoryBytes());
     RenderResult result;
     result.camera = Camera::resolve(s.camera, worldBoxOf(valueVoxels, transform), s.width, s.height);
     result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "render/image_parts.h"
+#include "render/render_budget.h"
 #include "vdb/lazy_voxel_cache.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/leaf_occupancy.h"
@@ -409,6 +410,12 @@ validate(const VdbRenderSettings& s)
         fail("--res " + str(s.width) + "x" + str(s.height) + ": each side must be 1 to " + str(kMaxImageSide));
     }
     if (s.crop) checkCrop(*s.crop, s.width, s.height);
+    const std::uint64_t pixels = s.crop ? std::uint64_t(s.crop->width()) * std::uint64_t(s.crop->height())
+                                        : std::uint64_t(s.width) * std::uint64_t(s.height);
+    if (pixels > kMaxImagePixels) {
+        fail("--res " + str(s.width) + "x" + str(s.height) + ": over 32768^2 pixels in one image; render it as "
+             "--tile parts and zeta merge them");
+    }
     if (s.threads < 0 || s.threads > kMaxThreads) {
         fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
     }

@@ -4,6 +4,12 @@
 
 #include <openvdb/io/Stream.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -23,6 +29,53 @@ initializeOpenVdb()
 
 namespace {
 
+std::atomic<bool> gSandboxedReads{false};
+
+/// Every grid of @a path, read whole.
+openvdb::GridPtrVec
+readGrids(const std::string& path)
+{
+    // Why a stream that throws, not io::File: io::File ignores short reads, so a
+    // truncated file gave garbage counts (endless loops, huge allocations) or grids
+    // silently missing their voxels. This stream stops at the first missing byte.
+    std::ifstream in(path, std::ios::binary);
+    in.exceptions(std::ios::failbit | std::ios::badbit);
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    return *stream.getGrids();
+}
+
+/// @brief Read @a path in a child process first; throw if the reader crashes there.
+/// @details Why: OpenVDB 10's bloscFromStream reads a chunk of the size the file claims
+/// before checking it against the buffer, so a damaged size field overruns the heap; the
+/// child takes that crash (or the sanitizer's report) and the parent refuses the file.
+void
+probeInChild(const std::string& path)
+{
+    const pid_t pid = ::fork();
+    if (pid < 0) return;  // no child to spare: read in-process as without the sandbox
+    if (pid == 0) {
+        // The crash's report (glibc writes to the terminal unless told otherwise) is not
+        // the user's concern: the parent says what happened in one line.
+        ::setenv("LIBC_FATAL_STDERR_", "1", 1);
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) ::dup2(null, STDERR_FILENO);
+        int code = 0;
+        try {
+            readGrids(path);
+        } catch (...) {
+            code = 1;  // the in-process read will report it
+        }
+        ::_exit(code);
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status)) {
+        throw InputError(path + ": not a readable VDB file (damaged: OpenVDB's reader crashed on it, signal " +
+                         std::to_string(WTERMSIG(status)) + ")");
+    }
+}
+
 std::string
 describeEntries(const std::vector<CatalogEntry>& entries)
 {
@@ -37,6 +90,12 @@ describeEntries(const std::vector<CatalogEntry>& entries)
 
 } // namespace
 
+void
+setSandboxedReads(bool on)
+{
+    gSandboxedReads.store(on);
+}
+
 GridCatalog::GridCatalog(const std::string& path) : mPath(path)
 {
     initializeOpenVdb();
@@ -44,14 +103,9 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
     if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
 
+    if (gSandboxedReads.load()) probeInChild(path);
     try {
-        // Why a stream that throws, not io::File: io::File ignores short reads, so a
-        // truncated file gave garbage counts (endless loops, huge allocations) or grids
-        // silently missing their voxels. This stream stops at the first missing byte.
-        std::ifstream in(path, std::ios::binary);
-        in.exceptions(std::ios::failbit | std::ios::badbit);
-        openvdb::io::Stream stream(in, /*delayLoad=*/false);
-        mGrids = *stream.getGrids();
+        mGrids = readGrids(path);
         std::map<std::string, int> seen;
         for (const auto& g : mGrids) {
             CatalogEntry e;

@@ -21,6 +21,13 @@ struct CatalogEntry {
     bool scalar = false;   ///< float or double: renderable as density
 };
 
+/// @brief Whether every GridCatalog first reads its file in a forked child process, so a
+/// file that crashes OpenVDB's reader (a damaged chunk size overruns its buffer in OpenVDB
+/// 10) is refused instead of taking the process down. Costs a second read of each file.
+/// The CLI turns it on; a library caller that forks safely (no other threads holding locks)
+/// may too. Off by default.
+void setSandboxedReads(bool on);
+
 /// @brief The grids of one .vdb file, in file order, read whole when the catalog is made.
 /// @throw InputError if the file is missing, is not a VDB file, or is damaged.
 class GridCatalog {

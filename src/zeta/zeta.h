@@ -10,6 +10,7 @@
 
 #include "render/image_io.h"
 #include "render/image_parts.h"
+#include "render/render_budget.h"
 #include "zeta/frame_sequence.h"
 #include "zeta/render_job.h"
 #include "zeta/version.h"

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Run one libFuzzer harness for a while:
+#
+#   tools/fuzz.sh TARGET SECONDS      TARGET: vdb_render, scene_file or cli_options
+#
+# Builds build-fuzz/ with clang-14 (-DZETA_FUZZ=ON: coverage, ASan, UBSan), seeds the corpus
+# (fuzz/corpus/TARGET, kept between runs) from ../shared/assets/real and the repository's
+# assets, and fuzzes for SECONDS on one core. A crash leaves fuzz/crashes/TARGET/crash-* and
+# exits non-zero; turn each into a regression test (tests/cli/fuzz_regression_test.cpp).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+target="${1:?usage: tools/fuzz.sh vdb_render|scene_file|cli_options SECONDS}"
+seconds="${2:?usage: tools/fuzz.sh TARGET SECONDS}"
+case "$target" in vdb_render|scene_file|cli_options) ;; *) echo "tools/fuzz.sh: unknown target $target" >&2; exit 2 ;; esac
+
+tools/setup.sh
+if ! command -v clang++-14 >/dev/null; then
+  sudo_cmd=(); [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends clang-14 libclang-rt-14-dev >/dev/null
+fi
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZETA_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target "fuzz_$target"
+
+corpus="fuzz/corpus/$target" crashes="fuzz/crashes/$target"
+mkdir -p "$corpus" "$crashes"
+# Seeds: small real files whole, the others' first 64 KiB (header, metadata, first nodes).
+case "$target" in
+  vdb_render)
+    for f in ../shared/assets/real/*.vdb assets/*.vdb; do
+      [ -f "$f" ] || continue
+      head -c 65536 "$f" > "$corpus/seed-$(basename "$f")"
+    done ;;
+  scene_file)
+    cp -f assets/scenes/*.json "$corpus/" ;;
+  cli_options)
+    printf 'in.vdb\n-o\nout.exr\n--res\n64x48\n--step\n0.25\n' > "$corpus/seed-basic"
+    printf 'in.vdb\n-o\nout.exr\n--model\nvdb_render\n--light\n0.3,0.3,0,1,1,1\n' > "$corpus/seed-vdb"
+    printf 'in.####.vdb\n-o\nout.####.exr\n--frames\n1-24:2\n--tile\n1/4\n' > "$corpus/seed-frames" ;;
+esac
+
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=10 \
+  -max_len=1048576 -artifact_prefix="$crashes/" -print_final_stats=1
