@@ -281,6 +281,7 @@ statsOf(const RenderOutput& out)
     d["shadow_samples"] = s.shadowSamples;
     d["spans"] = s.spans;
     d["terminated"] = s.terminated;
+    d["capped_rays"] = s.cappedRays;
     d["setup_seconds"] = s.setupSeconds;
     d["seconds"] = s.seconds;
     d["threads"] = s.threads;

@@ -38,7 +38,12 @@ case "$target" in
     printf 'in.####.vdb\n-o\nout.####.exr\n--frames\n1-24:2\n--tile\n1/4\n' > "$corpus/seed-frames" ;;
 esac
 
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+# Why no leak check for vdb_render: OpenVDB 10's readTopology leaks the nodes it has read
+# when a damaged stream throws part-way (RootNode.h:2449, InternalNode.h:2255); the leak is
+# the library's, on a file zeta refuses, and would stop every run at its first such input.
+leaks=1
+[ "$target" = vdb_render ] && leaks=0
+export ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=10 \
   -max_len=1048576 -artifact_prefix="$crashes/" -print_final_stats=1
