@@ -43,7 +43,8 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
     } else {
         b.brickBytes = grids * double(scene.density.grid().tree().leafCount()) * kBrickBytesPerLeaf;
     }
-    const bool lights = !scene.lights.empty() && (scene.medium.sigmaS.sum() > 0.0);
+    // The kernel runs shadow work exactly when the effect set has lights.
+    const bool lights = scene.effects().lights;
     if (lights && s.shadows == ShadowMode::Cache) {
         b.cacheBytes = double(scene.lights.size()) * double(scene.density.grid().tree().leafCount()) * kCacheBytesPerLeaf;
     }
