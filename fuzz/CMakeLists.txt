@@ -1,8 +1,30 @@
-# libFuzzer harnesses (tools/fuzz.sh): configured with clang (Debian's clang-14 and
-# libclang-rt-14-dev) and -DZETA_FUZZ=ON, which instruments every target for coverage and
-# builds it with ASan and UBSan.
-foreach(target vdb_render scene_file cli_options)
-  add_executable(fuzz_${target} ${target}_fuzzer.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE zeta_cli)
-  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+# The fuzz harnesses, built two ways:
+# - ZETA_FUZZ=ON (tools/fuzz.sh; clang-14 with libclang-rt-14-dev): linked with libFuzzer,
+#   every target instrumented for coverage and built with ASan and UBSan.
+# - otherwise, with the tests: linked with replay_main.cpp, and ctest replays each harness on
+#   its findings (fuzz/findings/TARGET/, every crash or hang a fuzzer found) and its seeds.
+set(ZETA_FUZZ_TARGETS vdb_render scene_file cli_options)
+
+if(ZETA_FUZZ)
+  foreach(target ${ZETA_FUZZ_TARGETS})
+    add_executable(fuzz_${target} ${target}_fuzzer.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE zeta_cli)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  return()
+endif()
+
+if(NOT BUILD_TESTING)
+  return()
+endif()
+# The seeds tools/fuzz.sh starts each corpus from (those inside the repository).
+file(GLOB seeds_vdb_render "${PROJECT_SOURCE_DIR}/assets/*.vdb")
+file(GLOB seeds_scene_file "${PROJECT_SOURCE_DIR}/assets/scenes/*.json")
+file(GLOB seeds_cli_options "${CMAKE_CURRENT_SOURCE_DIR}/seeds/cli_options/*")
+foreach(target ${ZETA_FUZZ_TARGETS})
+  add_executable(fuzz_replay_${target} ${target}_fuzzer.cpp replay_main.cpp)
+  target_link_libraries(fuzz_replay_${target} PRIVATE zeta_cli)
+  file(GLOB findings CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/findings/${target}/*")
+  add_test(NAME FuzzReplay.${target} COMMAND fuzz_replay_${target} ${findings} ${seeds_${target}})
+  set_tests_properties(FuzzReplay.${target} PROPERTIES TIMEOUT 300)
 endforeach()

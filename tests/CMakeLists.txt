@@ -46,6 +46,7 @@ add_executable(zeta_cli_tests
   cli/pipeline_cli_test.cpp
   cli/interrupt_cli_test.cpp
   cli/corruption_cli_test.cpp
+  cli/fuzz_regression_test.cpp
 )
 target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)

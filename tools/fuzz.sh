@@ -6,7 +6,8 @@
 # Builds build-fuzz/ with clang-14 (-DZETA_FUZZ=ON: coverage, ASan, UBSan), seeds the corpus
 # (fuzz/corpus/TARGET, kept between runs) from ../shared/assets/real and the repository's
 # assets, and fuzzes for SECONDS on one core. A crash leaves fuzz/crashes/TARGET/crash-* and
-# exits non-zero; turn each into a regression test (tests/cli/fuzz_regression_test.cpp).
+# exits non-zero; move it to fuzz/findings/TARGET/ (ctest's FuzzReplay.TARGET replays every
+# file there, and tests/cli/fuzz_regression_test.cpp runs the CLI on the .vdb ones) and fix it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${1:?usage: tools/fuzz.sh vdb_render|scene_file|cli_options SECONDS}"
@@ -33,17 +34,19 @@ case "$target" in
   scene_file)
     cp -f assets/scenes/*.json "$corpus/" ;;
   cli_options)
-    printf 'in.vdb\n-o\nout.exr\n--res\n64x48\n--step\n0.25\n' > "$corpus/seed-basic"
-    printf 'in.vdb\n-o\nout.exr\n--model\nvdb_render\n--light\n0.3,0.3,0,1,1,1\n' > "$corpus/seed-vdb"
-    printf 'in.####.vdb\n-o\nout.####.exr\n--frames\n1-24:2\n--tile\n1/4\n' > "$corpus/seed-frames" ;;
+    cp -f fuzz/seeds/cli_options/* "$corpus/" ;;
 esac
 
 # Why no leak check for vdb_render: OpenVDB 10's readTopology leaks the nodes it has read
 # when a damaged stream throws part-way (RootNode.h:2449, InternalNode.h:2255); the leak is
 # the library's, on a file zeta refuses, and would stop every run at its first such input.
-leaks=1
-[ "$target" = vdb_render ] && leaks=0
+# Why a malloc limit of 1 TiB for it: bloscFromStream allocates the chunk size a damaged file
+# claims before reading it. In zeta's sandboxed first read (a forked child) that allocation
+# fails and the parent refuses the file (exit 2), but libFuzzer's malloc hook, inherited by
+# the child, would call the attempt a crash. The RSS limit still bounds the memory used.
+leaks=1 malloc_limit=4096
+[ "$target" = vdb_render ] && leaks=0 malloc_limit=1048576
 export ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=10 \
+exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb="$malloc_limit" -timeout=10 \
   -max_len=1048576 -artifact_prefix="$crashes/" -print_final_stats=1

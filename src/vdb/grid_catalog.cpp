@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 #include <sstream>
 
 namespace zeta {
@@ -44,10 +45,15 @@ readGrids(const std::string& path)
     return *stream.getGrids();
 }
 
+/// The sandboxed child's exit status when the reader threw (the in-process read reports it);
+/// 0 is a clean read. Why not 1: a sanitizer's report exits with 1, and that is a crash.
+constexpr int kChildReadThrew = 86;
+
 /// @brief Read @a path in a child process first; throw if the reader crashes there.
 /// @details Why: OpenVDB 10's bloscFromStream reads a chunk of the size the file claims
 /// before checking it against the buffer, so a damaged size field overruns the heap; the
-/// child takes that crash (or the sanitizer's report) and the parent refuses the file.
+/// child takes that crash (a signal, or a sanitizer's report and exit) and the parent
+/// refuses the file.
 void
 probeInChild(const std::string& path)
 {
@@ -63,7 +69,7 @@ probeInChild(const std::string& path)
         try {
             readGrids(path);
         } catch (...) {
-            code = 1;  // the in-process read will report it
+            code = kChildReadThrew;
         }
         ::_exit(code);
     }
@@ -73,6 +79,10 @@ probeInChild(const std::string& path)
     if (WIFSIGNALED(status)) {
         throw InputError(path + ": not a readable VDB file (damaged: OpenVDB's reader crashed on it, signal " +
                          std::to_string(WTERMSIG(status)) + ")");
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != kChildReadThrew) {
+        throw InputError(path + ": not a readable VDB file (damaged: OpenVDB's reader failed on it, exit status " +
+                         std::to_string(WEXITSTATUS(status)) + ")");
     }
 }
 
@@ -120,6 +130,8 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
         throw;
     } catch (const std::ios_base::failure&) {
         throw InputError(path + ": not a readable VDB file (it ends before its data does: truncated or damaged)");
+    } catch (const std::bad_alloc&) {
+        throw InputError(path + ": not a readable VDB file (damaged: a block claims more memory than there is)");
     } catch (const std::exception& e) {
         throw InputError(path + ": not a readable VDB file (" + e.what() + ")");
     }

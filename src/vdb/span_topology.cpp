@@ -2,25 +2,61 @@
 
 #include <openvdb/tools/Morphology.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace zeta {
 
 namespace {
 
-/// Activate the one-voxel shell around a tile's box: six slabs of the box grown by one.
-void
-addTileApron(openvdb::BoolTree& mask, const openvdb::CoordBBox& tile)
+using MaskAccessor = openvdb::tree::ValueAccessor<openvdb::BoolTree>;
+
+/// The edge of a tile at @a level of the mask tree (0: a voxel, 1: a leaf block, 2, 3: the
+/// internal nodes' tiles), in voxels.
+int
+tileDim(int level)
 {
-    const openvdb::Coord lo = tile.min().offsetBy(-1), hi = tile.max().offsetBy(1);
-    for (int axis = 0; axis < 3; ++axis) {
-        openvdb::Coord a = lo, b = hi;
-        b[axis] = lo[axis];
-        mask.fill(openvdb::CoordBBox(a, b), true, true);
-        a = lo;
-        b = hi;
-        a[axis] = hi[axis];
-        mask.fill(openvdb::CoordBBox(a, b), true, true);
+    using Upper = openvdb::BoolTree::RootNodeType::ChildNodeType;
+    using Lower = Upper::ChildNodeType;
+    constexpr int dims[] = {1, int(Lower::ChildNodeType::DIM), int(Lower::DIM), int(Upper::DIM)};
+    return dims[level];
+}
+
+/// The level of the node that holds voxel @a c's value, -1 if the root's background does.
+int
+valueLevel(const MaskAccessor& acc, const openvdb::Coord& c)
+{
+    const int depth = acc.getValueDepth(c);
+    return depth < 0 ? -1 : int(openvdb::BoolTree::RootNodeType::LEVEL) - depth;
+}
+
+/// @brief Activate a shell around the box of a tile at @a level: the cubes of the next level
+/// down (at least leaf blocks) that touch its faces, edges and corners.
+/// @details Why cubes, not the one-voxel shell: the walk resolves spans to leaf blocks, so a
+/// block holding one apron voxel is the same span as a full one, and an aligned fill is
+/// stored as tiles, not as leaves. Why a coarser shell around the largest tiles: a 4096^3
+/// tile's shell of leaf blocks alone would take hundreds of megabytes of nodes; 128-voxel
+/// cubes make spans at most 128 voxels longer there. Cubes the mask already holds in a tile
+/// are skipped, since filling into a tile splits it (a damaged file of 2,000 adjacent tiles
+/// took 600 MB that way).
+void
+addTileApron(openvdb::BoolTree& mask, MaskAccessor& acc, const openvdb::CoordBBox& tile, int level)
+{
+    const int cubeLevel = std::max(1, level - 1), t = tileDim(cubeLevel);
+    const openvdb::Coord lo = tile.min().offsetBy(-t), hi = tile.max().offsetBy(1);
+    for (int x = lo.x(); x <= hi.x(); x += t) {
+        for (int y = lo.y(); y <= hi.y(); y += t) {
+            for (int z = lo.z(); z <= hi.z(); z += t) {
+                const openvdb::Coord c(x, y, z);
+                if (tile.isInside(c)) {
+                    z = tile.max().z() + 1 - t;  // on past the tile to its +z face
+                    continue;
+                }
+                if (acc.isValueOn(c) && valueLevel(acc, c) >= cubeLevel) continue;
+                mask.fill(openvdb::CoordBBox::createCube(c, t), true, true);
+                acc.clear();
+            }
+        }
     }
 }
 
@@ -54,18 +90,23 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
     }
 
     if (filterRadius(sampler) > 0) {
-        std::vector<openvdb::CoordBBox> tiles;
-        for (auto iter = mask->cbeginValueOn(); iter; ++iter) {
-            if (iter.isTileValue()) {
-                openvdb::CoordBBox box;
-                iter.getBoundingBox(box);
-                tiles.push_back(box);
-            }
+        struct Tile {
+            openvdb::CoordBBox box;
+            int level;
+        };
+        std::vector<Tile> tiles;
+        auto iter = mask->cbeginValueOn();
+        iter.setMaxDepth(openvdb::BoolTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not every voxel
+        for (; iter; ++iter) {
+            openvdb::CoordBBox box;
+            iter.getBoundingBox(box);
+            tiles.push_back(Tile{box, int(iter.getLevel())});
         }
         // Voxels: all 26 neighbours, since a diagonal ray can enter a cell through a corner.
         openvdb::tools::dilateActiveValues(*mask, filterRadius(sampler), openvdb::tools::NN_FACE_EDGE_VERTEX,
                                            openvdb::tools::IGNORE_TILES);
-        for (const auto& box : tiles) addTileApron(*mask, box);
+        MaskAccessor acc(*mask);
+        for (const Tile& tile : tiles) addTileApron(*mask, acc, tile.box, tile.level);
     }
 
     mMask = openvdb::BoolGrid::create(mask);

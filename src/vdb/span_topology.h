@@ -16,7 +16,7 @@ namespace zeta {
 /// @details It is active wherever the sampler may read a value other than the background:
 /// the value-carrying voxels and tiles, plus, for trilinear, a one-voxel apron in all 26
 /// directions. OpenVDB's own dilation skips tiles, so the apron around each tile is added
-/// here as six face slabs. The spans OpenVDB's VolumeRayIntersector (at leaf level) finds
+/// here as six face slabs of whole leaf blocks (the walk's resolution, so the same spans). The spans OpenVDB's VolumeRayIntersector (at leaf level) finds
 /// in this mask therefore cover every sample that is not background.
 class SpanTopology {
 public:

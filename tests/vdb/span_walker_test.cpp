@@ -317,7 +317,9 @@ TEST(SpanWalker, TrilinearApronAroundTileIsCovered)
                            Coord(16, 16, 16)}) {
         EXPECT_TRUE(mask.isValueOn(c)) << "apron voxel " << c;
     }
-    EXPECT_FALSE(mask.isValueOn(Coord(-2, 8, 8))) << "the apron is one voxel thick";
+    EXPECT_TRUE(mask.isValueOn(Coord(-8, 8, 8))) << "the apron fills the touching leaf block";
+    EXPECT_FALSE(mask.isValueOn(Coord(-9, 8, 8))) << "the apron is one leaf block thick";
+    EXPECT_FALSE(mask.isValueOn(Coord(-9, -9, -9)));
     // Rays through the slab (tileMin - 1, tileMin) on a face, an edge and a corner.
     for (const Vec3d& p : {Vec3d(-0.5, 8.0, 8.0), Vec3d(-0.5, -0.5, 8.0), Vec3d(-0.25, -0.75, -0.5)}) {
         for (int a = 0; a < 3; ++a) {
@@ -328,6 +330,46 @@ TEST(SpanWalker, TrilinearApronAroundTileIsCovered)
             EXPECT_FALSE(r.spans.empty());
         }
     }
+}
+
+TEST(SpanWalker, ApronOfRootTileIsCubesOf128)
+{
+    // A 4096^3 root tile: its shell of leaf blocks would be 6 * 514^2 of them.
+    test::initOpenVdb();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->tree().addTile(3, Coord(0), 0.5f, true);
+    const SpanTopology topology(*grid, SamplerKind::Trilinear);
+    const auto& mask = topology.mask().tree();
+    EXPECT_EQ(mask.leafCount(), 0u);
+    for (const Coord& c : {Coord(-1, 2048, 2048), Coord(-128, 2048, 2048), Coord(4096, 4096, 4096), Coord(-128)}) {
+        EXPECT_TRUE(mask.isValueOn(c)) << "apron voxel " << c;
+    }
+    EXPECT_FALSE(mask.isValueOn(Coord(-129, 2048, 2048)));
+    EXPECT_FALSE(mask.isValueOn(Coord(4096 + 128)));
+}
+
+TEST(SpanWalker, ApronBetweenAdjacentTilesSplitsNoTile)
+{
+    // 8^3 tiles of 128^3 side by side: only the block of 1024^3 has an outside. A fill across
+    // a neighbour tile would split it into a node of 4096 entries (a damaged file's 2,000
+    // tiles took 600 MB that way).
+    test::initOpenVdb();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    for (int x = 0; x < 1024; x += 128) {
+        for (int y = 0; y < 1024; y += 128) {
+            for (int z = 0; z < 1024; z += 128) grid->tree().addTile(2, Coord(x, y, z), 0.5f, true);
+        }
+    }
+    const SpanTopology topology(*grid, SamplerKind::Trilinear);
+    const auto& mask = topology.mask().tree();
+    EXPECT_EQ(mask.leafCount(), 0u);
+    // The root, the 8 upper nodes the shell reaches, and one lower node for each of the
+    // 10^3 - 8^3 cubes of 128 around the block (none inside it).
+    EXPECT_EQ(mask.nonLeafCount(), 1u + 8u + 488u);
+    EXPECT_TRUE(mask.isValueOn(Coord(-8, 500, 500)));
+    EXPECT_FALSE(mask.isValueOn(Coord(-9, 500, 500)));
+    EXPECT_TRUE(mask.isValueOn(Coord(1024 + 7)));
+    EXPECT_FALSE(mask.isValueOn(Coord(1024 + 8, 500, 500)));
 }
 
 TEST(SpanWalker, DiagonalRayClipsOnlyCornerOfVoxelReach)
