@@ -7,18 +7,31 @@
 
 #include <openvdb/openvdb.h>
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <cstdint>
 #include <fstream>
 #include <string>
 
+/// The sanitizers' hook (weak: absent from the replay build, which has none).
+extern "C" void __sanitizer_set_death_callback(void (*callback)()) __attribute__((weak));
+
 extern "C" int
 LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     // As in the CLI: OpenVDB 10's reader overruns its buffer on some damaged chunk sizes;
     // the sandboxed first read takes that, so the fuzzer looks at zeta's code.
-    static const bool initialized = (openvdb::initialize(), zeta::setSandboxedReads(true), true);
+    // Why the fork handler: the sandbox's child is a copy of this process, libFuzzer's death
+    // callback included, which would save a reader crash that the child exists to take as
+    // a crash of the harness.
+    static const bool initialized = (openvdb::initialize(), zeta::setSandboxedReads(true),
+                                     ::pthread_atfork(nullptr, nullptr,
+                                                      [] {
+                                                          if (__sanitizer_set_death_callback)
+                                                              __sanitizer_set_death_callback(nullptr);
+                                                      }),
+                                     true);
     (void)initialized;
     // OpenVDB reads files by path: one scratch file per fuzzing process.
     static const std::string path = "/tmp/zeta-fuzz-" + std::to_string(::getpid()) + ".vdb";

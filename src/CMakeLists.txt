@@ -4,6 +4,7 @@ add_library(zeta_lib SHARED
   core/error.h
   vdb/density_volume.cpp
   vdb/grid_catalog.cpp
+  vdb/sandboxed_read.cpp
   vdb/voxel_validation.cpp
   vdb/span_topology.cpp
   vdb/dense_grid.cpp

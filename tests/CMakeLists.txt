@@ -8,6 +8,7 @@ add_executable(zeta_tests
   vdb/leaf_bricks_test.cpp
   vdb/leaf_occupancy_test.cpp
   vdb/density_volume_test.cpp
+  vdb/sandboxed_read_test.cpp
   integrate/optical_table_test.cpp
   integrate/ray_march_test.cpp
   integrate/convergence_order_test.cpp

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Run one libFuzzer harness for a while:
 #
-#   tools/fuzz.sh TARGET SECONDS      TARGET: vdb_render, scene_file or cli_options
+#   tools/fuzz.sh TARGET SECONDS [SEED]   TARGET: vdb_render, scene_file or cli_options
+#
+# SEED fixes libFuzzer's random seed (CI passes one, so a run there is repeatable).
 #
 # Builds build-fuzz/ with clang-14 (-DZETA_FUZZ=ON: coverage, ASan, UBSan), seeds the corpus
 # (fuzz/corpus/TARGET, kept between runs) from ../shared/assets/real and the repository's
@@ -11,7 +13,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${1:?usage: tools/fuzz.sh vdb_render|scene_file|cli_options SECONDS}"
-seconds="${2:?usage: tools/fuzz.sh TARGET SECONDS}"
+seconds="${2:?usage: tools/fuzz.sh TARGET SECONDS [SEED]}"
+seed="${3:-0}"  # 0: libFuzzer draws one
 case "$target" in vdb_render|scene_file|cli_options) ;; *) echo "tools/fuzz.sh: unknown target $target" >&2; exit 2 ;; esac
 
 tools/setup.sh
@@ -36,6 +39,8 @@ case "$target" in
   cli_options)
     cp -f fuzz/seeds/cli_options/* "$corpus/" ;;
 esac
+# Every earlier finding too, so a run starts where an old crash or hang was.
+if compgen -G "fuzz/findings/$target/*" >/dev/null; then cp -f fuzz/findings/"$target"/* "$corpus/"; fi
 
 # Why no leak check for vdb_render: OpenVDB 10's readTopology leaks the nodes it has read
 # when a damaged stream throws part-way (RootNode.h:2449, InternalNode.h:2255); the leak is
@@ -49,4 +54,4 @@ leaks=1 malloc_limit=4096
 export ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb="$malloc_limit" -timeout=10 \
-  -max_len=1048576 -artifact_prefix="$crashes/" -print_final_stats=1
+  -max_len=1048576 -seed="$seed" -artifact_prefix="$crashes/" -print_final_stats=1

@@ -205,7 +205,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
             return BrickVoxels(*bricks);
         }
     };
-    auto walker = [&c]() {
+    auto walker = [&]() {
         if constexpr (Dense) {
             return DenseSpans();
         } else {
@@ -250,7 +250,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
                                                                      *c.map, std::move(marcher), std::move(caches));
         }
     };
-    auto tint = [&c]() {
+    auto tint = [&]() {
         if constexpr (Tint) {
             return GridTint<ColorSampler>{ColorSampler(c.color->tree()), openvdb::Vec3d(c.color->background())};
         } else {

@@ -1,15 +1,11 @@
 #include "vdb/grid_catalog.h"
 
 #include "core/error.h"
+#include "vdb/sandboxed_read.h"
 
 #include <openvdb/io/Stream.h>
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <atomic>
-#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -45,44 +41,19 @@ readGrids(const std::string& path)
     return *stream.getGrids();
 }
 
-/// The sandboxed child's exit status when the reader threw (the in-process read reports it);
-/// 0 is a clean read. Why not 1: a sanitizer's report exits with 1, and that is a crash.
-constexpr int kChildReadThrew = 86;
-
-/// @brief Read @a path in a child process first; throw if the reader crashes there.
-/// @details Why: OpenVDB 10's bloscFromStream reads a chunk of the size the file claims
-/// before checking it against the buffer, so a damaged size field overruns the heap; the
-/// child takes that crash (a signal, or a sanitizer's report and exit) and the parent
-/// refuses the file.
-void
-probeInChild(const std::string& path)
+/// @brief Every grid of @a path, read whole.
+/// @throw InputError naming @a path and what is wrong with it.
+openvdb::GridPtrVec
+readGridsOrRefuse(const std::string& path)
 {
-    const pid_t pid = ::fork();
-    if (pid < 0) return;  // no child to spare: read in-process as without the sandbox
-    if (pid == 0) {
-        // The crash's report (glibc writes to the terminal unless told otherwise) is not
-        // the user's concern: the parent says what happened in one line.
-        ::setenv("LIBC_FATAL_STDERR_", "1", 1);
-        const int null = ::open("/dev/null", O_WRONLY);
-        if (null >= 0) ::dup2(null, STDERR_FILENO);
-        int code = 0;
-        try {
-            readGrids(path);
-        } catch (...) {
-            code = kChildReadThrew;
-        }
-        ::_exit(code);
-    }
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFSIGNALED(status)) {
-        throw InputError(path + ": not a readable VDB file (damaged: OpenVDB's reader crashed on it, signal " +
-                         std::to_string(WTERMSIG(status)) + ")");
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != kChildReadThrew) {
-        throw InputError(path + ": not a readable VDB file (damaged: OpenVDB's reader failed on it, exit status " +
-                         std::to_string(WEXITSTATUS(status)) + ")");
+    try {
+        return readGrids(path);
+    } catch (const std::ios_base::failure&) {
+        throw InputError(path + ": not a readable VDB file (it ends before its data does: truncated or damaged)");
+    } catch (const std::bad_alloc&) {
+        throw InputError(path + ": not a readable VDB file (damaged: a block claims more memory than there is)");
+    } catch (const std::exception& e) {
+        throw InputError(path + ": not a readable VDB file (" + e.what() + ")");
     }
 }
 
@@ -113,27 +84,28 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
     if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
 
-    if (gSandboxedReads.load()) probeInChild(path);
-    try {
-        mGrids = readGrids(path);
-        std::map<std::string, int> seen;
-        for (const auto& g : mGrids) {
-            CatalogEntry e;
-            e.name = g->getName();
-            e.duplicate = seen[e.name]++;
-            e.selector = e.duplicate == 0 ? e.name : e.name + "[" + std::to_string(e.duplicate) + "]";
-            e.type = g->valueType();
-            e.scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>();
-            mEntries.push_back(std::move(e));
-        }
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::ios_base::failure&) {
-        throw InputError(path + ": not a readable VDB file (it ends before its data does: truncated or damaged)");
-    } catch (const std::bad_alloc&) {
-        throw InputError(path + ": not a readable VDB file (damaged: a block claims more memory than there is)");
-    } catch (const std::exception& e) {
-        throw InputError(path + ": not a readable VDB file (" + e.what() + ")");
+    if (gSandboxedReads.load()) {
+        // The child's verdict stands: a file it could not read is not read again here.
+        const std::string refused = readInChild(path, [&path]() -> std::string {
+            try {
+                readGridsOrRefuse(path);
+                return "";
+            } catch (const InputError& e) {
+                return e.what();
+            }
+        });
+        if (!refused.empty()) throw InputError(refused);
+    }
+    mGrids = readGridsOrRefuse(path);
+    std::map<std::string, int> seen;
+    for (const auto& g : mGrids) {
+        CatalogEntry e;
+        e.name = g->getName();
+        e.duplicate = seen[e.name]++;
+        e.selector = e.duplicate == 0 ? e.name : e.name + "[" + std::to_string(e.duplicate) + "]";
+        e.type = g->valueType();
+        e.scalar = g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>();
+        mEntries.push_back(std::move(e));
     }
     // A grid named NAME[K] by its author would shadow our duplicate selectors.
     for (auto& e : mEntries) {

@@ -21,9 +21,10 @@ struct CatalogEntry {
     bool scalar = false;   ///< float or double: renderable as density
 };
 
-/// @brief Whether every GridCatalog first reads its file in a forked child process, so a
-/// file that crashes OpenVDB's reader (a damaged chunk size overruns its buffer in OpenVDB
-/// 10) is refused instead of taking the process down. Costs a second read of each file.
+/// @brief Whether every GridCatalog first reads its file in a forked child process
+/// (readInChild), so a file that crashes OpenVDB's reader (a damaged chunk size overruns its
+/// buffer in OpenVDB 10) or makes it allocate a damaged length is refused, in the time the
+/// child takes, instead of taking the process down. Costs a second read of a sound file.
 /// The CLI turns it on; a library caller that forks safely (no other threads holding locks)
 /// may too. Off by default.
 void setSandboxedReads(bool on);

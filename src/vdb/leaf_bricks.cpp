@@ -114,12 +114,26 @@ LeafBricks::markTiles()
     const int last = kLeafDim;
     for (const Tile& t : tiles) {
         const openvdb::Coord lo = t.box.min(), hi = t.box.max().offsetBy(1 - kLeafDim);
+        const int tileDepth = acc.getValueDepth(lo);
         for (int axis = 0; axis < 3; ++axis) {
             openvdb::CoordBBox face(lo, hi);
             face.min()[axis] = hi[axis];
+            // Why: across the face lies a region the tile's size; held whole by one tile (or
+            // no node) of the same value, it makes every block whose stencil stays on the
+            // face uniform, and only the face's +edges need looking at (2,000 tiles of 128^3
+            // took seconds block by block under the sanitizers).
+            openvdb::Coord across = lo;
+            across[axis] = t.box.max()[axis] + 1;
+            const int acrossDepth = acc.getValueDepth(across);
+            const float acrossValue = acc.getValue(across);
+            const bool acrossUniform = (acrossDepth < 0 || acrossDepth <= tileDepth) && !acc.probeConstLeaf(across) &&
+                                       std::memcmp(&acrossValue, &t.value, sizeof(float)) == 0;
+            const int side1 = (axis + 1) % 3, side2 = (axis + 2) % 3;
             for (int x = face.min().x(); x <= face.max().x(); x += last) {
                 for (int y = face.min().y(); y <= face.max().y(); y += last) {
                     for (int z = face.min().z(); z <= face.max().z(); z += last) {
+                        const openvdb::Coord block(x, y, z);
+                        if (acrossUniform && block[side1] != hi[side1] && block[side2] != hi[side2]) continue;
                         bool uniform = true;
                         for (int k = 1; k < 8 && uniform; ++k) {
                             const openvdb::Coord next(x + (k & 1) * last, y + ((k >> 1) & 1) * last,

@@ -9,6 +9,7 @@ namespace zeta {
 
 namespace {
 
+/// Registered with the mask: each fill clears it.
 using MaskAccessor = openvdb::tree::ValueAccessor<openvdb::BoolTree>;
 
 /// The edge of a tile at @a level of the mask tree (0: a voxel, 1: a leaf block, 2, 3: the
@@ -34,15 +35,16 @@ valueLevel(const MaskAccessor& acc, const openvdb::Coord& c)
 /// down (at least leaf blocks) that touch its faces, edges and corners.
 /// @details Why cubes, not the one-voxel shell: the walk resolves spans to leaf blocks, so a
 /// block holding one apron voxel is the same span as a full one, and an aligned fill is
-/// stored as tiles, not as leaves. Why a coarser shell around the largest tiles: a 4096^3
-/// tile's shell of leaf blocks alone would take hundreds of megabytes of nodes; 128-voxel
-/// cubes make spans at most 128 voxels longer there. Cubes the mask already holds in a tile
-/// are skipped, since filling into a tile splits it (a damaged file of 2,000 adjacent tiles
-/// took 600 MB that way).
+/// stored as tiles, not as leaves. Cubes the mask already holds in a tile are skipped, since
+/// filling into a tile splits it. Why coarser cubes beside the larger tiles: a leaf block
+/// where the mask has no node yet would make one (4096 entries, 32 KiB) for a face's few
+/// blocks, so there the whole node-sized cube (128^3) is taken, as one tile of its parent;
+/// and a 4096^3 tile's shell is 128^3 cubes throughout. Spans run at most 128 voxels longer
+/// there (a damaged file's 2,000 scattered tiles of 128^3 took 600 MB and seconds otherwise).
 void
 addTileApron(openvdb::BoolTree& mask, MaskAccessor& acc, const openvdb::CoordBBox& tile, int level)
 {
-    const int cubeLevel = std::max(1, level - 1), t = tileDim(cubeLevel);
+    const int cubeLevel = std::max(1, level - 1), t = tileDim(cubeLevel), node = tileDim(2);
     const openvdb::Coord lo = tile.min().offsetBy(-t), hi = tile.max().offsetBy(1);
     for (int x = lo.x(); x <= hi.x(); x += t) {
         for (int y = lo.y(); y <= hi.y(); y += t) {
@@ -52,9 +54,15 @@ addTileApron(openvdb::BoolTree& mask, MaskAccessor& acc, const openvdb::CoordBBo
                     z = tile.max().z() + 1 - t;  // on past the tile to its +z face
                     continue;
                 }
-                if (acc.isValueOn(c) && valueLevel(acc, c) >= cubeLevel) continue;
-                mask.fill(openvdb::CoordBBox::createCube(c, t), true, true);
-                acc.clear();
+                const int held = valueLevel(acc, c);
+                if (acc.isValueOn(c) && held >= cubeLevel) continue;
+                const bool noLowerNode = held < 0 || held >= 2;
+                if (level >= 2 && cubeLevel == 1 && noLowerNode) {
+                    const openvdb::Coord corner(x & ~(node - 1), y & ~(node - 1), z & ~(node - 1));
+                    mask.fill(openvdb::CoordBBox::createCube(corner, node), true, true);
+                } else {
+                    mask.fill(openvdb::CoordBBox::createCube(c, t), true, true);
+                }
             }
         }
     }

@@ -93,6 +93,25 @@ TEST(LeafBricks, StencilsEqualTheTreeAcrossLargeTileEdges)
     expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(250, 120, 120), Coord(258, 129, 129)));
 }
 
+TEST(LeafBricks, FacesBetweenAdjacentTilesAreUniformOnlyForTheSameValue)
+{
+    // Three 128^3 tiles in a row along x: 0.25 | 0.25 | 0.75. Across the first face the
+    // neighbour is the same value (its blocks stay uniform but for the face's +edges, which
+    // reach background); across the second, another value (every face block reads the tree).
+    test::initOpenVdb();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->tree().addTile(2, Coord(0), 0.25f, true);
+    grid->tree().addTile(2, Coord(128, 0, 0), 0.25f, true);
+    grid->tree().addTile(2, Coord(256, 0, 0), 0.75f, true);
+    const LeafBricks bricks(grid->tree());
+    EXPECT_LE(bricks.index().getValue(Coord(120, 40, 40)), LeafBricks::kFirstUniform);
+    EXPECT_EQ(bricks.index().getValue(Coord(120, 120, 40)), LeafBricks::kNoBrick);
+    EXPECT_EQ(bricks.index().getValue(Coord(248, 40, 40)), LeafBricks::kNoBrick);
+    expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(118, 110, 110), Coord(130, 129, 129)));
+    expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(118, 30, 30), Coord(130, 40, 40)));
+    expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(246, 30, 30), Coord(258, 40, 40)));
+}
+
 TEST(LeafBricks, StencilsEqualTheTreeAtNegativeAndFarCoordinates)
 {
     test::initOpenVdb();

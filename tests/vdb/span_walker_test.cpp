@@ -351,8 +351,8 @@ TEST(SpanWalker, ApronOfRootTileIsCubesOf128)
 TEST(SpanWalker, ApronBetweenAdjacentTilesSplitsNoTile)
 {
     // 8^3 tiles of 128^3 side by side: only the block of 1024^3 has an outside. A fill across
-    // a neighbour tile would split it into a node of 4096 entries (a damaged file's 2,000
-    // tiles took 600 MB that way).
+    // a neighbour tile would split it into a node of 4096 entries, as would leaf blocks where
+    // the mask has no node (a damaged file's 2,000 tiles took 600 MB that way).
     test::initOpenVdb();
     auto grid = openvdb::FloatGrid::create(0.0f);
     for (int x = 0; x < 1024; x += 128) {
@@ -363,13 +363,27 @@ TEST(SpanWalker, ApronBetweenAdjacentTilesSplitsNoTile)
     const SpanTopology topology(*grid, SamplerKind::Trilinear);
     const auto& mask = topology.mask().tree();
     EXPECT_EQ(mask.leafCount(), 0u);
-    // The root, the 8 upper nodes the shell reaches, and one lower node for each of the
-    // 10^3 - 8^3 cubes of 128 around the block (none inside it).
-    EXPECT_EQ(mask.nonLeafCount(), 1u + 8u + 488u);
-    EXPECT_TRUE(mask.isValueOn(Coord(-8, 500, 500)));
-    EXPECT_FALSE(mask.isValueOn(Coord(-9, 500, 500)));
-    EXPECT_TRUE(mask.isValueOn(Coord(1024 + 7)));
-    EXPECT_FALSE(mask.isValueOn(Coord(1024 + 8, 500, 500)));
+    // The root and the 8 upper nodes the shell reaches; no lower node at all.
+    EXPECT_EQ(mask.nonLeafCount(), 1u + 8u);
+    EXPECT_TRUE(mask.isValueOn(Coord(-128, 500, 500)));
+    EXPECT_FALSE(mask.isValueOn(Coord(-129, 500, 500)));
+    EXPECT_TRUE(mask.isValueOn(Coord(1024 + 127)));
+    EXPECT_FALSE(mask.isValueOn(Coord(1024 + 128, 500, 500)));
+}
+
+TEST(SpanWalker, ApronOfLargeTileBesideLeavesIsLeafBlocks)
+{
+    // Where the mask already has a node (leaves beside a 128^3 tile), the apron stays one leaf
+    // block thick: the walk skips the rest of that node as before.
+    test::initOpenVdb();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->tree().addTile(2, Coord(128, 0, 0), 0.5f, true);
+    grid->tree().setValue(Coord(64, 64, 64), 0.5f);
+    const SpanTopology topology(*grid, SamplerKind::Trilinear);
+    const auto& mask = topology.mask().tree();
+    EXPECT_TRUE(mask.isValueOn(Coord(120, 10, 10)));
+    EXPECT_FALSE(mask.isValueOn(Coord(119, 10, 10))) << "the apron is one leaf block thick";
+    EXPECT_TRUE(mask.isValueOn(Coord(63, 63, 63))) << "the voxel's own apron";
 }
 
 TEST(SpanWalker, DiagonalRayClipsOnlyCornerOfVoxelReach)
