@@ -25,23 +25,36 @@ find_package(nlohmann_json 3 REQUIRED)
 # thread); any report fails the test that triggered it. The Python module and the install test
 # are left out (they would need the sanitizer runtime preloaded into python and the consumer).
 set(ZETA_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
-if(ZETA_SANITIZE)
-  add_compile_options(-fsanitize=${ZETA_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tools/ubsan_ignorelist.txt)
-  endif()
-  add_link_options(-fsanitize=${ZETA_SANITIZE})
-endif()
-
-# tools/fuzz.sh: clang's libFuzzer with ASan and UBSan over every target.
-option(ZETA_FUZZ "Build the libFuzzer harnesses (needs clang)" OFF)
+# tools/fuzz.sh: the libFuzzer harnesses too, every target instrumented for coverage (clang).
+# tools/test.sh --sanitize address,undefined turns it on as well, so that CI's suite and its
+# fuzzers share one build.
+option(ZETA_FUZZ "Build the libFuzzer harnesses (needs clang; implies address,undefined)" OFF)
 if(ZETA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "ZETA_FUZZ needs clang (CXX=clang++-14)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g
-                      -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tools/ubsan_ignorelist.txt)
-  add_link_options(-fsanitize=address,undefined)
+  if(NOT ZETA_SANITIZE)
+    set(ZETA_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(ZETA_SANITIZE)
+  add_compile_options(-fsanitize=${ZETA_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Line tables are all a report's stack needs; full debug information doubles the build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_compile_options(-gline-tables-only -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tools/ubsan_ignorelist.txt)
+  else()
+    add_compile_options(-g1)
+  endif()
+  add_link_options(-fsanitize=${ZETA_SANITIZE})
+endif()
+# How many times longer the tests' time bounds (hang checks, ctest's timeouts) are: the
+# sanitizers' checks make everything several times slower, TSan's most.
+set(ZETA_TIME_SCALE 1)
+if(ZETA_SANITIZE STREQUAL "thread")
+  set(ZETA_TIME_SCALE 10)
+elseif(ZETA_SANITIZE)
+  set(ZETA_TIME_SCALE 4)
 endif()
 
 add_subdirectory(src)

@@ -16,8 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
 namespace {
 
-/// The bound tools/fuzz.sh gives libFuzzer (-timeout=10): longer is a hang.
-constexpr double kInputTimeoutSeconds = 10.0;
+/// The bound tools/fuzz.sh gives libFuzzer (-timeout=10): longer is a hang. Times
+/// ZETA_TIME_SCALE, the sanitized builds' slowdown (CMake sets it).
+constexpr double kInputTimeoutSeconds = 10.0 * ZETA_TIME_SCALE;
 
 } // namespace
 

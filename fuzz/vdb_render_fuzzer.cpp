@@ -22,16 +22,16 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
     // As in the CLI: OpenVDB 10's reader overruns its buffer on some damaged chunk sizes;
     // the sandboxed first read takes that, so the fuzzer looks at zeta's code.
-    // Why the fork handler: the sandbox's child is a copy of this process, libFuzzer's death
-    // callback included, which would save a reader crash that the child exists to take as
-    // a crash of the harness.
-    static const bool initialized = (openvdb::initialize(), zeta::setSandboxedReads(true),
-                                     ::pthread_atfork(nullptr, nullptr,
+    // Why the fork handler: the sandbox's reader process and its children are copies of this
+    // process, libFuzzer's death callback included, which would save a reader crash that the
+    // child exists to take as a crash of the harness.
+    // The handler comes first: turning sandboxed reads on forks the reader process.
+    static const bool initialized = (::pthread_atfork(nullptr, nullptr,
                                                       [] {
                                                           if (__sanitizer_set_death_callback)
                                                               __sanitizer_set_death_callback(nullptr);
                                                       }),
-                                     true);
+                                     openvdb::initialize(), zeta::setSandboxedReads(true), true);
     (void)initialized;
     // OpenVDB reads files by path: one scratch file per fuzzing process.
     static const std::string path = "/tmp/zeta-fuzz-" + std::to_string(::getpid()) + ".vdb";

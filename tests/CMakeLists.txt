@@ -1,4 +1,5 @@
 include(GoogleTest)
+math(EXPR zeta_test_timeout "300 * ${ZETA_TIME_SCALE}")
 
 # Library tests: in-memory volumes, the renderer called directly.
 add_executable(zeta_tests
@@ -33,9 +34,10 @@ add_executable(zeta_tests
 target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_tests PRIVATE zeta_cli GTest::gtest_main)
 target_compile_definitions(zeta_tests PRIVATE
+  ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
   ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
   ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
 
 # CLI tests: the real executable, run as a user would, on files written by the test.
 add_executable(zeta_cli_tests
@@ -53,11 +55,12 @@ target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)
 add_dependencies(zeta_cli_tests zeta)
 target_compile_definitions(zeta_cli_tests PRIVATE
+  ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
   ZETA_EXE="$<TARGET_FILE:zeta>"
   ZETA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
   ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(zeta_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(zeta_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
 
 # The Python module's tests, in pytest under the python3 the module is built for.
 if(ZETA_PYTHON_MODULE_DIR)

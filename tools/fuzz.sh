@@ -5,7 +5,8 @@
 #
 # SEED fixes libFuzzer's random seed (CI passes one, so a run there is repeatable).
 #
-# Builds build-fuzz/ with clang-14 (-DZETA_FUZZ=ON: coverage, ASan, UBSan), seeds the corpus
+# Builds build-asan/ with clang-14 (-DZETA_FUZZ=ON: coverage, ASan, UBSan; configured as
+# tools/test.sh --sanitize address,undefined configures it, so CI builds once), seeds the corpus
 # (fuzz/corpus/TARGET, kept between runs) from ../shared/assets/real and the repository's
 # assets, and fuzzes for SECONDS on one core. A crash leaves fuzz/crashes/TARGET/crash-* and
 # exits non-zero; move it to fuzz/findings/TARGET/ (ctest's FuzzReplay.TARGET replays every
@@ -18,12 +19,9 @@ seed="${3:-0}"  # 0: libFuzzer draws one
 case "$target" in vdb_render|scene_file|cli_options) ;; *) echo "tools/fuzz.sh: unknown target $target" >&2; exit 2 ;; esac
 
 tools/setup.sh
-if ! command -v clang++-14 >/dev/null; then
-  sudo_cmd=(); [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends clang-14 libclang-rt-14-dev >/dev/null
-fi
-CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZETA_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target "fuzz_$target"
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
+  -DZETA_SANITIZE=address,undefined -DZETA_FUZZ=ON >/dev/null
+cmake --build build-asan -j"$(nproc)" --target "fuzz_$target"
 
 corpus="fuzz/corpus/$target" crashes="fuzz/crashes/$target"
 mkdir -p "$corpus" "$crashes"
@@ -53,5 +51,5 @@ leaks=1 malloc_limit=4096
 [ "$target" = vdb_render ] && leaks=0 malloc_limit=1048576
 export ASAN_OPTIONS="detect_leaks=$leaks:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-exec "build-fuzz/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb="$malloc_limit" -timeout=10 \
+exec "build-asan/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -rss_limit_mb=4096 -malloc_limit_mb="$malloc_limit" -timeout=10 \
   -max_len=1048576 -seed="$seed" -artifact_prefix="$crashes/" -print_final_stats=1

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages zeta needs to build, test, benchmark (time: GNU time's -v for
 # peak memory; libbenchmark-dev: Google Benchmark) and compare with vdb_render; the Python
 # module (pybind11-dev; libboost-python-dev to take python3-openvdb's grids; pytest) and the
-# farm recipe's GNU parallel.
+# farm recipe's GNU parallel; clang-14 with its sanitizer and libFuzzer runtimes for
+# tools/test.sh --sanitize and tools/fuzz.sh.
 # Quiet and quick when everything is already present; uses apt-get otherwise.
 set -euo pipefail
 
@@ -17,6 +18,7 @@ packages=(
   time libbenchmark-dev
   pybind11-dev libboost-python-dev python3-dev python3-openvdb python3-numpy python3-pytest
   parallel
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -3,8 +3,8 @@
 # Exits non-zero if any test fails.
 #
 #   tools/test.sh                              Release build in build/, every test
-#   tools/test.sh --sanitize address,undefined ASan + UBSan build in build-asan/, every test
-#   tools/test.sh --sanitize thread            TSan build in build-tsan/, the threaded render tests
+#   tools/test.sh --sanitize address,undefined ASan + UBSan build (clang-14) in build-asan/, every test
+#   tools/test.sh --sanitize thread            TSan build (clang-14) in build-tsan/, the threaded tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,14 +29,24 @@ if [ -z "$sanitize" ]; then
   exit
 fi
 
-# Optimized with debug lines, so the sanitized suite stays within CI's time.
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON -DZETA_SANITIZE="$sanitize" >/dev/null
-cmake --build "$build" -j"$(nproc)"
+# Optimized with debug lines, so the sanitized suite stays within CI's time; clang, which
+# builds the sanitized kernels several times faster than g++. The ASan build is the one
+# tools/fuzz.sh fuzzes with (ZETA_FUZZ: the harnesses and coverage), so CI builds it once.
+fuzz=OFF
+[ "$build" = build-asan ] && fuzz=ON
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
+  -DZETA_SANITIZE="$sanitize" -DZETA_FUZZ="$fuzz" >/dev/null
+targets=()
+# TSan runs the threaded tests only: the fuzz replays and benchmarks are not built for it.
+[ "$sanitize" = thread ] && targets=(--target zeta zeta_tests zeta_cli_tests)
+cmake --build "$build" -j"$(nproc)" "${targets[@]}"
 cd "$build"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1"
 export LSAN_OPTIONS="suppressions=$PWD/../tools/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/../tools/tsan.supp"
+# die_after_fork=0: the sandboxed reader's children start TBB's threads; they are forked
+# from a process whose only other thread is TSan's own (see src/vdb/sandboxed_read.h).
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:die_after_fork=0:suppressions=$PWD/../tools/tsan.supp"
 if [ "$sanitize" = thread ]; then
   # The tests whose renders run on several threads: determinism, the API's progress and
   # cancellation, the shadow caches filled by all threads, sequences.

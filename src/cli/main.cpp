@@ -43,7 +43,8 @@ main(int argc, char** argv)
         return 2;
     }
 
-    // A damaged file must not crash zeta: its first read runs in a child process.
+    // A damaged file must not crash zeta: its first read runs in a child of a reader process,
+    // forked here while zeta has one thread (see SandboxedReader).
     zeta::setSandboxedReads(true);
     zeta::cli::installInterruptHandlers();
     try {

@@ -2,11 +2,11 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/parallel_for.h"
 
 #include <openvdb/tools/Prune.h>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -404,7 +404,7 @@ makeFractalCloud(const FractalCloudSettings& s)
     const std::vector<openvdb::Coord> origins = blockOrigins(s.radius);
     std::vector<std::vector<std::unique_ptr<LeafT>>> leaves(origins.size());
     // Grain 1: a block is thousands of voxel evaluations or none, so let TBB balance them.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size(), 1), [&](const auto& r) {
+    parallelFor(tbb::blocked_range<std::size_t>(0, origins.size(), 1), [&](const auto& r) {
         for (std::size_t b = r.begin(); b != r.end(); ++b) leaves[b] = blockLeaves(field, origins[b]);
     });
 

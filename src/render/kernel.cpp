@@ -1,6 +1,6 @@
 #include "render/kernel.h"
 
-#include <tbb/parallel_for.h>
+#include "core/parallel_for.h"
 
 #include <atomic>
 #include <cstring>
@@ -55,7 +55,7 @@ integrateTiles(const KernelContext& c, const std::function<void(int, int, int, i
     const int tilesX = (w.width() + kTileSize - 1) / kTileSize, tilesY = (w.height() + kTileSize - 1) / kTileSize;
     const int tiles = tilesX * tilesY;
     std::atomic<int> done{0};
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& range) {
+    parallelFor(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& range) {
         RenderStats& s = stats.local();
         for (int tile = range.begin(); tile < range.end(); ++tile) {
             const int x0 = w.x0 + (tile % tilesX) * kTileSize, y0 = w.y0 + (tile / tilesX) * kTileSize;

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/parallel_for.h"
 #include "render/image_parts.h"
 #include "render/render_budget.h"
 #include "vdb/lazy_voxel_cache.h"
@@ -16,7 +17,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
@@ -473,7 +473,7 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     control.check();
     const PixelRect& w = image.window;
     std::atomic<int> rowsDone{0};
-    tbb::parallel_for(tbb::blocked_range<int>(w.y0, w.y1), [&](const tbb::blocked_range<int>& rows) {
+    parallelFor(tbb::blocked_range<int>(w.y0, w.y1), [&](const tbb::blocked_range<int>& rows) {
         Tracer& tracer = tracers.local();
         for (int j = rows.begin(); j < rows.end(); ++j) {
             for (int i = w.x0; i < w.x1; ++i) {

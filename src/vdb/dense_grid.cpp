@@ -1,9 +1,9 @@
 #include "vdb/dense_grid.h"
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <string>
 
@@ -21,7 +21,7 @@ DenseGrid::DenseGrid(const openvdb::FloatGrid& grid, const openvdb::CoordBBox& b
     if (count == 0) return;
 
     // One z-slab per task; each task reads through its own accessor.
-    tbb::parallel_for(tbb::blocked_range<int>(0, mDim.z()), [&](const tbb::blocked_range<int>& r) {
+    parallelFor(tbb::blocked_range<int>(0, mDim.z()), [&](const tbb::blocked_range<int>& r) {
         openvdb::tree::ValueAccessor<const openvdb::FloatTree> acc(grid.tree());
         for (int z = r.begin(); z < r.end(); ++z) {
             for (int y = 0; y < mDim.y(); ++y) {

@@ -5,10 +5,11 @@
 
 #include <openvdb/io/Stream.h>
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 
@@ -26,7 +27,16 @@ initializeOpenVdb()
 
 namespace {
 
-std::atomic<bool> gSandboxedReads{false};
+/// The CLI's reader process, while sandboxed reads are on.
+std::mutex gSandboxMutex;
+std::shared_ptr<SandboxedReader> gSandbox;
+
+std::shared_ptr<SandboxedReader>
+sandbox()
+{
+    std::lock_guard<std::mutex> lock(gSandboxMutex);
+    return gSandbox;
+}
 
 /// Every grid of @a path, read whole.
 openvdb::GridPtrVec
@@ -74,7 +84,21 @@ describeEntries(const std::vector<CatalogEntry>& entries)
 void
 setSandboxedReads(bool on)
 {
-    gSandboxedReads.store(on);
+    // OpenVDB is initialized before the fork, so each child starts with its types registered.
+    initializeOpenVdb();
+    std::shared_ptr<SandboxedReader> reader;
+    if (on) {
+        reader = std::make_shared<SandboxedReader>([](const std::string& path) -> std::string {
+            try {
+                readGridsOrRefuse(path);
+                return "";
+            } catch (const InputError& e) {
+                return e.what();
+            }
+        });
+    }
+    std::lock_guard<std::mutex> lock(gSandboxMutex);
+    gSandbox = std::move(reader);
 }
 
 GridCatalog::GridCatalog(const std::string& path) : mPath(path)
@@ -84,16 +108,9 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
     if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
 
-    if (gSandboxedReads.load()) {
+    if (const auto reader = sandbox()) {
         // The child's verdict stands: a file it could not read is not read again here.
-        const std::string refused = readInChild(path, [&path]() -> std::string {
-            try {
-                readGridsOrRefuse(path);
-                return "";
-            } catch (const InputError& e) {
-                return e.what();
-            }
-        });
+        const std::string refused = reader->read(path);
         if (!refused.empty()) throw InputError(refused);
     }
     mGrids = readGridsOrRefuse(path);

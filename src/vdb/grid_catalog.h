@@ -21,12 +21,12 @@ struct CatalogEntry {
     bool scalar = false;   ///< float or double: renderable as density
 };
 
-/// @brief Whether every GridCatalog first reads its file in a forked child process
-/// (readInChild), so a file that crashes OpenVDB's reader (a damaged chunk size overruns its
-/// buffer in OpenVDB 10) or makes it allocate a damaged length is refused, in the time the
+/// @brief Whether every GridCatalog first reads its file in a child of a reader process
+/// (SandboxedReader), so a file that crashes OpenVDB's reader (a damaged chunk size overruns
+/// its buffer in OpenVDB 10) or makes it allocate a damaged length is refused, in the time the
 /// child takes, instead of taking the process down. Costs a second read of a sound file.
-/// The CLI turns it on; a library caller that forks safely (no other threads holding locks)
-/// may too. Off by default.
+/// Turning it on forks the reader process: do it while the process has one thread and before
+/// anything has used TBB (the CLI does it at startup; see SandboxedReader). Off by default.
 void setSandboxedReads(bool on);
 
 /// @brief The grids of one .vdb file, in file order, read whole when the catalog is made.

@@ -1,7 +1,8 @@
 #include "vdb/leaf_bricks.h"
 
+#include "core/parallel_for.h"
+
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <cstring>
 
@@ -70,7 +71,7 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* 
     }
 
     mValues.resize(origins.size() * std::size_t(kBrickVoxels));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    parallelFor(tbb::blocked_range<std::size_t>(0, origins.size()), [&](const tbb::blocked_range<std::size_t>& r) {
         openvdb::tree::ValueAccessor<const openvdb::FloatTree> acc(tree);
         for (std::size_t n = r.begin(); n < r.end(); ++n) fillBrick(acc, origins[n], mValues.data() + n * kBrickVoxels);
     });

@@ -5,6 +5,7 @@
 #include <linux/filter.h>
 #include <linux/seccomp.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -70,17 +71,36 @@ capMappings(std::uint32_t maxBytes)
            ::prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &filter, 0, 0) == 0;
 }
 
-/// Write all of @a text to @a fd (a pipe), as far as it will take it.
-void
-writeAll(int fd, const std::string& text)
+/// Write all of @a size bytes at @a data to @a fd (a pipe or socket); false if it closed.
+/// Why send with MSG_NOSIGNAL on sockets: a peer gone must be an answer, not a SIGPIPE.
+bool
+writeAll(int fd, const void* data, std::size_t size, bool socket)
 {
+    const char* bytes = static_cast<const char*>(data);
     std::size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    while (done < size) {
+        const ssize_t n = socket ? ::send(fd, bytes + done, size - done, MSG_NOSIGNAL)
+                                 : ::write(fd, bytes + done, size - done);
         if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return;
+        if (n <= 0) return false;
         done += std::size_t(n);
     }
+    return true;
+}
+
+/// Read exactly @a size bytes from @a fd into @a data; false if it closed first.
+bool
+readExactly(int fd, void* data, std::size_t size)
+{
+    char* bytes = static_cast<char*>(data);
+    std::size_t done = 0;
+    while (done < size) {
+        const ssize_t n = ::read(fd, bytes + done, size - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        done += std::size_t(n);
+    }
+    return true;
 }
 
 /// Everything the other end writes to @a fd until it closes it.
@@ -97,56 +117,174 @@ readAll(int fd)
     }
 }
 
-} // namespace
+/// A string on the socket: its length, then its bytes.
+bool
+sendText(int fd, const std::string& text)
+{
+    const std::uint32_t length = std::uint32_t(text.size());
+    return writeAll(fd, &length, sizeof(length), true) && writeAll(fd, text.data(), text.size(), true);
+}
 
-std::string
-readInChild(const std::string& path, const std::function<std::string()>& read)
+/// The longest string either end accepts: a path or a one-line reason. Why a bound: a
+/// length read from a socket is still a length to allocate.
+constexpr std::uint32_t kMaxMessage = 1u << 20;
+
+bool
+receiveText(int fd, std::string& text)
+{
+    std::uint32_t length = 0;
+    if (!readExactly(fd, &length, sizeof(length)) || length > kMaxMessage) return false;
+    text.resize(length);
+    return readExactly(fd, text.data(), length);
+}
+
+/// How a child's read ended, as the reader process tells it.
+struct Verdict {
+    std::int32_t signal = 0;  ///< the signal that killed the child, or 0
+    std::int32_t status = 0;  ///< its exit status otherwise
+};
+
+/// @brief Fork a child that runs @a read on @a path with its mappings capped; wait for it.
+/// @param callerChannel the reader process's socket to its caller, which the child closes.
+/// @param reason receives what the child wrote (its Read's message).
+Verdict
+readInChild(const std::string& path, const SandboxedReader::Read& read, int callerChannel, std::string& reason)
 {
     int channel[2];
-    if (::pipe2(channel, O_CLOEXEC) != 0) return "";
+    // No child to be had: a clean verdict, so the caller reads in-process, unsandboxed.
+    if (::pipe2(channel, O_CLOEXEC) != 0) return {};
     const pid_t pid = ::fork();
     if (pid < 0) {
         ::close(channel[0]);
         ::close(channel[1]);
-        return "";
+        return {};
     }
     if (pid == 0) {
         ::close(channel[0]);
-        // The crash's report (glibc writes to the terminal unless told otherwise) is not
-        // the user's concern: the parent says what happened in one line.
-        ::setenv("LIBC_FATAL_STDERR_", "1", 1);
-        const int null = ::open("/dev/null", O_WRONLY);
-        if (null >= 0) ::dup2(null, STDERR_FILENO);
+        ::close(callerChannel);
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
         // The child dies of its own signal: a host's crash handlers (a DCC's crash reporter,
         // libFuzzer's) would otherwise report the reader's crash as one of their process.
         for (const int fatal : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) ::signal(fatal, SIG_DFL);
         capMappings(std::uint32_t(kMaxSandboxedMapping));
-        std::string reason;
+        std::string text;
         try {
-            reason = read();
+            text = read(path);
         } catch (...) {
-            reason = path + ": not a readable VDB file (its reader failed)";
+            text = path + ": not a readable VDB file (its reader failed)";
         }
-        writeAll(channel[1], reason);
-        ::_exit(reason.empty() ? 0 : kChildRefused);
+        writeAll(channel[1], text.data(), text.size(), false);
+        ::_exit(text.empty() ? 0 : kChildRefused);
     }
     ::close(channel[1]);
-    const std::string reason = readAll(channel[0]);
+    reason = readAll(channel[0]);
     ::close(channel[0]);
+    if (reason.size() > kMaxMessage) reason.resize(kMaxMessage);
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
-    if (WIFSIGNALED(status)) {
-        return path + ": not a readable VDB file (damaged: OpenVDB's reader crashed on it, signal " +
-               std::to_string(WTERMSIG(status)) + ")";
+    if (WIFSIGNALED(status)) return {WTERMSIG(status), 0};
+    return {0, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+/// @brief The reader process: one path in, one child forked, its verdict out, until the
+/// caller closes @a channel.
+[[noreturn]] void
+serve(int channel, pid_t caller, const SandboxedReader::Read& read)
+{
+    // Killed with the caller's thread; if the caller is already gone, so is the work.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != caller) ::_exit(0);
+    for (const int interrupt : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(interrupt, SIG_IGN);
+    // The crash's report (glibc writes to the terminal unless told otherwise) is not the
+    // user's concern: the caller says what happened in one line. Standard streams closed
+    // here also keep a pipe on the caller's stdout from waiting on this process to end.
+    ::setenv("LIBC_FATAL_STDERR_", "1", 1);
+    const int null = ::open("/dev/null", O_RDWR);
+    if (null >= 0) {
+        for (const int stream : {STDIN_FILENO, STDOUT_FILENO, STDERR_FILENO}) ::dup2(null, stream);
+        if (null > STDERR_FILENO) ::close(null);
     }
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (code == kChildRefused && !reason.empty()) return reason;
-    if (code != 0) {
+    std::string path, reason;
+    for (;;) {
+        if (!receiveText(channel, path)) ::_exit(0);
+        reason.clear();
+        const Verdict verdict = readInChild(path, read, channel, reason);
+        if (!writeAll(channel, &verdict, sizeof(verdict), true) || !sendText(channel, reason)) ::_exit(0);
+    }
+}
+
+/// The one line the caller gets for @a verdict on @a path, "" for a clean read.
+std::string
+describe(const std::string& path, const Verdict& verdict, const std::string& reason)
+{
+    if (verdict.signal != 0) {
+        return path + ": not a readable VDB file (damaged: OpenVDB's reader crashed on it, signal " +
+               std::to_string(verdict.signal) + ")";
+    }
+    if (verdict.status == kChildRefused && !reason.empty()) return reason;
+    if (verdict.status != 0) {
         return path + ": not a readable VDB file (damaged: OpenVDB's reader failed on it, exit status " +
-               std::to_string(code) + ")";
+               std::to_string(verdict.status) + ")";
     }
     return "";
+}
+
+} // namespace
+
+SandboxedReader::SandboxedReader(Read read)
+{
+    int channel[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, channel) != 0) return;
+    const pid_t caller = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(channel[0]);
+        ::close(channel[1]);
+        return;
+    }
+    if (pid == 0) {
+        ::close(channel[0]);
+        serve(channel[1], caller, read);
+    }
+    ::close(channel[1]);
+    mChannel = channel[0];
+    mServer = pid;
+}
+
+SandboxedReader::~SandboxedReader()
+{
+    if (mServer < 0) return;
+    if (mChannel >= 0) ::close(mChannel);
+    // Why kill, not wait for it to see the closed socket: it may be waiting on a child's
+    // long read, and closing must not wait for that.
+    ::kill(mServer, SIGKILL);
+    while (::waitpid(mServer, nullptr, 0) < 0 && errno == EINTR) {
+    }
+}
+
+bool
+SandboxedReader::running() const
+{
+    std::lock_guard<std::mutex> lock(mMutex);
+    return mChannel >= 0;
+}
+
+std::string
+SandboxedReader::read(const std::string& path)
+{
+    std::lock_guard<std::mutex> lock(mMutex);
+    if (mChannel < 0) return "";
+    Verdict verdict;
+    std::string reason;
+    if (!sendText(mChannel, path) || !readExactly(mChannel, &verdict, sizeof(verdict)) ||
+        !receiveText(mChannel, reason)) {
+        // The reader process is gone (killed from outside): reads go on unsandboxed.
+        ::close(mChannel);
+        mChannel = -1;
+        return "";
+    }
+    return describe(path, verdict, reason);
 }
 
 } // namespace zeta

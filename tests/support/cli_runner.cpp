@@ -1,4 +1,5 @@
 #include "support/cli_runner.h"
+#include "support/time_scale.h"
 
 #include <gtest/gtest.h>
 
@@ -61,7 +62,7 @@ runProgram(const std::string& exe, const std::vector<std::string>& args, Seconds
     }
 
     // Drain both pipes together so a chatty child never blocks on a full pipe.
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto deadline = std::chrono::steady_clock::now() + timeout * kTimeScale;
     std::array<pollfd, 2> fds{pollfd{outPipe[0], POLLIN, 0}, pollfd{errPipe[0], POLLIN, 0}};
     std::array<std::string*, 2> sinks{&result.out, &result.err};
     int openPipes = 2;

@@ -4,6 +4,7 @@
 /// token stops a render within 100 ms, errors are exceptions naming what is wrong.
 
 #include "support/test_volumes.h"
+#include "support/time_scale.h"
 #include "zeta/zeta.h"
 
 #include <openvdb/openvdb.h>
@@ -24,8 +25,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The longest a raised token may take to stop a render (the bound).
-constexpr std::chrono::milliseconds kCancelBound{100};
+/// The longest a raised token may take to stop a render (the bound, in a release build).
+constexpr std::chrono::milliseconds kCancelBound{100 * test::kTimeScale};
 
 RenderJob
 smallJob(int width = 48, int height = 36)
