@@ -5,8 +5,6 @@
 #include "vdb/grid_catalog.h"
 #include "zeta/zeta.h"
 
-#include <openvdb/openvdb.h>
-
 #include <pthread.h>
 #include <unistd.h>
 
@@ -31,7 +29,7 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
                                                           if (__sanitizer_set_death_callback)
                                                               __sanitizer_set_death_callback(nullptr);
                                                       }),
-                                     openvdb::initialize(), zeta::setSandboxedReads(true), true);
+                                     zeta::setSandboxedReads(true), true);
     (void)initialized;
     // OpenVDB reads files by path: one scratch file per fuzzing process.
     static const std::string path = "/tmp/zeta-fuzz-" + std::to_string(::getpid()) + ".vdb";
