@@ -57,6 +57,16 @@ elseif(ZETA_SANITIZE)
   set(ZETA_TIME_SCALE 4)
 endif()
 
+# Precompiled headers: OpenVDB's and TBB's headers take most of a translation unit's parse
+# (about 5 s of CPU for <openvdb/openvdb.h> alone, and nearly every file includes it), so each
+# large target compiles them once. ZETA_PCH=OFF compiles without them.
+option(ZETA_PCH "Precompile the OpenVDB, TBB (and GoogleTest) headers" ON)
+function(zeta_precompile target)
+  if(ZETA_PCH)
+    target_precompile_headers(${target} PRIVATE <openvdb/openvdb.h> ${ARGN})
+  endif()
+endfunction()
+
 add_subdirectory(src)
 if(NOT ZETA_SANITIZE AND NOT ZETA_FUZZ)
   add_subdirectory(python)

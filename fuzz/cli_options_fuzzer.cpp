@@ -4,7 +4,7 @@
 /// CLI11's parse errors and InputErrors are the answers; anything else escaping is a find.
 
 #include "cli/commands.h"
-#include "core/error.h"
+#include "zeta/error.h"
 
 #include <CLI/CLI.hpp>
 

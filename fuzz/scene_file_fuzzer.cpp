@@ -2,8 +2,8 @@
 /// @brief libFuzzer: the input as a scene file (.json), parsed with every check it has.
 /// Bad input must be an InputError naming the JSON path; anything else escaping is a find.
 
-#include "core/error.h"
-#include "scene/scene_file.h"
+#include "zeta/error.h"
+#include "zeta/scene_file.h"
 
 #include <unistd.h>
 

@@ -12,14 +12,15 @@
 // pyopenvdb is imported, hand over the grids' shared pointers without a copy.
 #include <boost/python.hpp>
 
-#include "core/error.h"
-#include "core/file_name.h"
-#include "scene/scene_file.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
+#include "zeta/scene_file.h"
 #include "zeta/zeta.h"
 
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,6 +28,7 @@
 #include <optional>
 #include <set>
 #include <thread>
+#include <type_traits>
 
 namespace py = pybind11;
 
@@ -60,12 +62,43 @@ requireGrid(const py::handle& obj, const std::string& what)
     return g;
 }
 
+/// What a setting of type T takes, as a message says it.
+template <typename T>
+const char*
+expectedOf()
+{
+    if constexpr (std::is_same_v<T, bool>) return "True or False";
+    else if constexpr (std::is_same_v<T, std::string>) return "a string";
+    else if constexpr (std::is_same_v<T, std::uint64_t>) return "a non-negative integer";
+    else if constexpr (std::is_integral_v<T>) return "an integer";
+    else if constexpr (std::is_floating_point_v<T>) return "a number";
+    else if constexpr (std::is_same_v<T, std::pair<int, int>>) return "a pair of integers (width, height)";
+    else if constexpr (std::is_same_v<T, std::array<int, 4>>) return "4 integers (x0, y0, x1, y1)";
+    else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings";
+    else if constexpr (std::is_same_v<T, std::vector<double>>) return "3 numbers (or one for all three)";
+    else return "a value of another type";
+}
+
+/// @a v as a T. @throw InputError naming @a key and what it takes, for a value of another type.
+template <typename T>
+T
+castSetting(const py::handle& v, const std::string& key)
+{
+    // Why not int for a float setting: pybind11 takes 2 for 2.0, but a string never.
+    try {
+        return v.cast<T>();
+    } catch (const py::cast_error&) {
+        throw InputError(key + ": expected " + expectedOf<T>() + ", got " + std::string(py::repr(v)) + " (" +
+                         std::string(py::str(py::type::of(v).attr("__name__"))) + ")");
+    }
+}
+
 openvdb::Vec3d
 vec3(const py::handle& v, const std::string& key)
 {
     if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) return openvdb::Vec3d(v.cast<double>());
-    const auto t = v.cast<std::vector<double>>();
-    if (t.size() != 3) throw py::value_error(key + ": expected 3 numbers");
+    const auto t = castSetting<std::vector<double>>(v, key);
+    if (t.size() != 3) throw InputError(key + ": expected 3 numbers (or one for all three)");
     return openvdb::Vec3d(t[0], t[1], t[2]);
 }
 
@@ -81,7 +114,7 @@ public:
     {
         auto it = mLeft.find(key);
         if (it == mLeft.end()) return false;
-        out = it->second.cast<T>();
+        out = castSetting<T>(it->second, key);
         mLeft.erase(it);
         return true;
     }
@@ -110,16 +143,11 @@ private:
     std::map<std::string, py::object> mLeft;
 };
 
-/// The job of a zeta.render call: its source and keyword settings over the CLI's defaults.
-RenderJob
-jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemory)
+/// The volume a zeta.render call names: a .vdb or scene file by path, or pyopenvdb grids
+/// (one, or a dict of roles) in @a grids.
+void
+sourceOf(const py::object& source, RenderJob& job, VolumeGrids& grids, bool& fromMemory)
 {
-    RenderJob job;
-    std::string model = "zeta";
-    k.take("model", model);
-    if (model != "zeta" && model != "vdb_render") throw py::value_error("model: 'zeta' or 'vdb_render'");
-    job.model = model == "vdb_render" ? Model::VdbRender : Model::Zeta;
-
     fromMemory = !py::isinstance<py::str>(source);
     if (!fromMemory) {
         const std::string path = source.cast<std::string>();
@@ -139,12 +167,18 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
             else if (role == "emission") grids.emission = g;
             else if (role == "temperature") grids.temperature = g;
             else if (role == "color") grids.color = g;
-            else throw py::value_error("grids: unknown role '" + role + "' (density, emission, temperature, color)");
+            else throw InputError("grids: unknown role '" + role + "' (density, emission, temperature, color)");
         }
     } else {
         grids.density = requireGrid(source, "zeta.render");
     }
 
+}
+
+/// The volume binding's flags and the image: size, crop or tile, threads (both models).
+void
+frameOf(Settings& k, RenderJob& job)
+{
     VolumeBinding& b = job.scene.volume;
     k.take("grid", b.density);
     k.take("sanitize", b.sanitize);
@@ -152,44 +186,49 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
 
     RenderSettings& s = job.scene.settings;
     VdbRenderSettings& v = job.vdbRender;
-    if (auto res = k.take("res")) {
-        const auto wh = res->cast<std::pair<int, int>>();
+    std::pair<int, int> wh;
+    if (k.take("res", wh)) {
         s.width = v.width = wh.first;
         s.height = v.height = wh.second;
     }
-    if (auto crop = k.take("crop")) {
-        const auto c = crop->cast<std::array<int, 4>>();
-        s.crop = v.crop = PixelRect{c[0], c[1], c[2], c[3]};
-    }
-    if (auto tile = k.take("tile")) {
-        const auto t = tile->cast<std::pair<int, int>>();
+    std::array<int, 4> c;
+    if (k.take("crop", c)) s.crop = v.crop = PixelRect{c[0], c[1], c[2], c[3]};
+    std::pair<int, int> t;
+    if (k.take("tile", t)) {
         const int w = job.model == Model::Zeta ? s.width : v.width, h = job.model == Model::Zeta ? s.height : v.height;
         s.crop = v.crop = tileOf(t.first, t.second, w, h);
     }
     int threads = 0;
     if (k.take("threads", threads)) s.threads = v.threads = threads;
 
-    if (job.model == Model::VdbRender) {
-        k.takeVec3("absorb", v.absorb);
-        k.takeVec3("scatter", v.scatter);
-        k.takeVec3("light_dir", v.lightDir);
-        k.takeVec3("light_color", v.lightColor);
-        k.take("gain", v.gain);
-        k.take("cutoff", v.cutoff);
-        k.take("step", v.step);
-        k.take("shadow_step", v.shadowStep);
-        k.takeVec3("translate", v.translate);
-        openvdb::Vec3d target;
-        if (k.takeVec3("lookat", target)) v.lookat = target;
-        double fov;
-        if (k.take("fov", fov)) v.fov = fov;
-        std::string shadows = "exact";
-        k.take("shadows", shadows);
-        if (shadows != "exact" && shadows != "cache") throw py::value_error("shadows: 'exact' or 'cache'");
-        v.shadowCache = shadows == "cache";
-        return job;
-    }
+}
 
+/// --model vdb_render's own settings.
+void
+vdbRenderOf(Settings& k, VdbRenderSettings& v)
+{
+    k.takeVec3("absorb", v.absorb);
+    k.takeVec3("scatter", v.scatter);
+    k.takeVec3("light_dir", v.lightDir);
+    k.takeVec3("light_color", v.lightColor);
+    k.take("gain", v.gain);
+    k.take("cutoff", v.cutoff);
+    k.take("step", v.step);
+    k.take("shadow_step", v.shadowStep);
+    k.takeVec3("translate", v.translate);
+    openvdb::Vec3d target;
+    if (k.takeVec3("lookat", target)) v.lookat = target;
+    double fov;
+    if (k.take("fov", fov)) v.fov = fov;
+    std::string shadows(nameOf(ShadowMode::Exact));
+    k.take("shadows", shadows);
+    v.shadowCache = parseChoice<ShadowMode>("shadows", shadows) == ShadowMode::Cache;
+}
+
+/// The medium and the lights of zeta's model.
+void
+mediumOf(Settings& k, RenderJob& job)
+{
     Medium& m = job.scene.medium;
     openvdb::Vec3d e;
     if (k.takeVec3("extinction", e)) m.sigmaA = e;
@@ -210,32 +249,24 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
                     light.position = vec3(item.second, "lights: position");
                     light.type = Light::Type::Point;
                 } else if (key == "color") light.color = vec3(item.second, "lights: color");
-                else if (key == "intensity") light.intensity = item.second.cast<double>();
-                else throw py::value_error("lights: unknown key '" + key + "'");
+                else if (key == "intensity") light.intensity = castSetting<double>(item.second, "lights: intensity");
+                else throw InputError("lights: unknown key '" + key + "'");
             }
             job.scene.lights.push_back(light);
         }
     }
+}
+
+/// zeta's numerics, camera and accuracy mode; every choice read from zeta/options.h.
+void
+settingsOf(Settings& k, RenderJob& job)
+{
+    RenderSettings& s = job.scene.settings;
     std::string text;
-    if (k.take("sampler", text)) {
-        if (text != "trilinear" && text != "nearest") throw py::value_error("sampler: 'trilinear' or 'nearest'");
-        s.sampler = text == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
-    }
-    if (k.take("quadrature", text)) {
-        if (text != "max" && text != "exact" && text != "linear" && text != "riemann") {
-            throw py::value_error("quadrature: 'riemann', 'max', 'exact' or 'linear'");
-        }
-        s.quadrature = text == "max" ? Quadrature::Max : text == "exact" ? Quadrature::Exact
-                     : text == "linear" ? Quadrature::Linear : Quadrature::Riemann;
-    }
-    if (k.take("zeta", text)) {
-        if (text != "table" && text != "exact") throw py::value_error("zeta: 'table' or 'exact'");
-        s.zeta = text == "exact" ? ZetaMode::Exact : ZetaMode::Table;
-    }
-    if (k.take("shadows", text)) {
-        if (text != "exact" && text != "cache") throw py::value_error("shadows: 'exact' or 'cache'");
-        s.shadows = text == "cache" ? ShadowMode::Cache : ShadowMode::Exact;
-    }
+    if (k.take("sampler", text)) s.sampler = parseChoice<SamplerKind>("sampler", text);
+    if (k.take("quadrature", text)) s.quadrature = parseChoice<Quadrature>("quadrature", text);
+    if (k.take("zeta", text)) s.zeta = parseChoice<ZetaMode>("zeta", text);
+    if (k.take("shadows", text)) s.shadows = parseChoice<ShadowMode>("shadows", text);
     k.take("table_size", s.tableSize);
     k.take("step", s.stepVoxels);
     k.take("shadow_step", s.shadowStepVoxels);
@@ -250,13 +281,32 @@ jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemor
     if (k.takeVec3("eye", point)) s.camera.eye = point;
     if (k.takeVec3("lookat", point)) s.camera.lookat = point;
     k.takeVec3("up", s.camera.up);
-    k.take("fov", s.camera.fovDegrees);
+    double fov;
+    if (k.take("fov", fov)) s.camera.fovDegrees = fov;
     double ortho;
     if (k.take("ortho", ortho)) s.camera.orthoWidth = ortho;
     k.take("reference", job.accuracy.reference);
     k.take("estimate_error", job.accuracy.estimateError);
     double tolerance;
     if (k.take("tolerance", tolerance)) job.accuracy.tolerance = tolerance;
+}
+
+/// The job of a zeta.render call: its source and keyword settings over the CLI's defaults.
+RenderJob
+jobOf(const py::object& source, Settings& k, VolumeGrids& grids, bool& fromMemory)
+{
+    RenderJob job;
+    std::string model(nameOf(Model::Zeta));
+    k.take("model", model);
+    job.model = parseChoice<Model>("model", model);
+    sourceOf(source, job, grids, fromMemory);
+    frameOf(k, job);
+    if (job.model == Model::VdbRender) {
+        vdbRenderOf(k, job.vdbRender);
+        return job;
+    }
+    mediumOf(k, job);
+    settingsOf(k, job);
     return job;
 }
 
@@ -288,6 +338,11 @@ statsOf(const RenderOutput& out)
     d["effects"] = s.effects;
     d["grid"] = out.label;
     d["warnings"] = out.warnings;
+    d["total_seconds"] = out.seconds;
+    if (out.reference) {
+        d["reference_step"] = out.reference->stepVoxels;
+        d["reference_converged"] = out.reference->converged;
+    }
     if (out.error) {
         d["max_error"] = out.error->maxError;
         d["rms_error"] = out.error->rmsError;

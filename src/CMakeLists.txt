@@ -1,7 +1,7 @@
 # The library holds all rendering code; the CLI is a thin client of its API (zeta/zeta.h).
+# Sources by concept, in the order data flows (docs/architecture.md): .vdb -> grid -> span ->
+# sample -> zeta/g -> pixel -> file.
 add_library(zeta_lib SHARED
-  core/convention.h
-  core/error.h
   vdb/density_volume.cpp
   vdb/grid_catalog.cpp
   vdb/sandboxed_read.cpp
@@ -10,50 +10,64 @@ add_library(zeta_lib SHARED
   vdb/dense_grid.cpp
   vdb/leaf_bricks.cpp
   vdb/leaf_occupancy.cpp
+  vdb/vdb_file.cpp
+  generate/fractal_cloud.cpp
   integrate/optical_table.cpp
   scene/blackbody.cpp
   scene/transfer_function.cpp
+  scene/json_reader.cpp
   scene/scene_file.cpp
   render/camera.cpp
-  render/image_io.cpp
-  render/image_difference.cpp
-  render/image_parts.cpp
-  render/atomic_file.cpp
   render/volume_scene.cpp
+  render/pixel_loop.cpp
   render/kernel.cpp
   render/kernels_emission_absorption.cpp
   render/kernels_single_scattering_grey.cpp
   render/kernels_single_scattering_rgb.cpp
   render/kernels_transfer_function.cpp
   render/shadow_cache.cpp
+  render/settings_validation.cpp
   render/renderer.cpp
   render/render_budget.cpp
-  render/reference.cpp
-  render/error_estimate.cpp
-  render/vdb_render_model.cpp
-  study/accuracy_study.cpp
-  generate/fractal_cloud.cpp
-  zeta/render_job.cpp
-  zeta/frame_sequence.cpp
+  vdb_render/vdb_render_model.cpp
+  vdb_render/vdb_render_settings.cpp
+  accuracy/reference.cpp
+  accuracy/error_estimate.cpp
+  accuracy/accuracy_study.cpp
+  image/image_io.cpp
+  image/image_difference.cpp
+  image/image_parts.cpp
+  image/atomic_file.cpp
+  api/options.cpp
+  api/render_job.cpp
+  api/frame_sequence.cpp
 )
 # The version header, generated from project(); installed beside zeta.h.
-configure_file(zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)
-# Installed, the headers keep this tree's layout under include/zeta: <zeta/zeta.h> and the
-# headers it includes ("render/renderer.h") both resolve from that one folder.
-target_include_directories(zeta_lib PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/zeta>)
+configure_file(${PROJECT_SOURCE_DIR}/include/zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)
+# The public API is include/zeta/*.h alone (<zeta/zeta.h>); src/ is the library's own. The CLI
+# and the Python module see only the public headers; the tests, fuzzers and benchmarks link
+# zeta_internal for the internals they test.
+target_include_directories(zeta_lib
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(zeta_lib PRIVATE -Wall -Wextra)
 target_link_libraries(zeta_lib PUBLIC
   OpenVDB::openvdb TBB::tbb OpenEXR::OpenEXR Imath::Imath PNG::PNG nlohmann_json::nlohmann_json)
 set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta EXPORT_NAME zeta VERSION ${PROJECT_VERSION}
                                           SOVERSION ${PROJECT_VERSION_MAJOR})
+# OpenVDB's and TBB's headers take most of a translation unit's parse: compiled once per target.
+zeta_precompile(zeta_lib)
+
+add_library(zeta_internal INTERFACE)
+target_include_directories(zeta_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zeta_internal INTERFACE zeta_lib)
 
 # The command-line front end: option parsing and the subcommands, a static library so the
 # tests can call its parsers; main.cpp only dispatches.
 add_library(zeta_cli STATIC
   cli/option_parsing.cpp
+  cli/parse_errors.cpp
   cli/scene_options.cpp
   cli/render_command.cpp
   cli/info_command.cpp
@@ -67,7 +81,11 @@ add_library(zeta_cli STATIC
   cli/vdb_render_options.cpp
 )
 target_compile_options(zeta_cli PRIVATE -Wall -Wextra)
+# Its own headers (cli/...); it includes nothing else of src/ but the public API (the
+# Layering test holds it to that).
+target_include_directories(zeta_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_cli PUBLIC zeta_lib CLI11::CLI11)
+zeta_precompile(zeta_cli)
 # zeta study draws its plot with tools/plot_study.py from this source tree.
 target_compile_definitions(zeta_cli PRIVATE ZETA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
@@ -83,9 +101,9 @@ install(TARGETS zeta_lib EXPORT zetaTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS zeta RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta
-  FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
-install(FILES ${PROJECT_BINARY_DIR}/generated/zeta/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta/zeta)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/zeta DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/generated/zeta/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta)
 install(EXPORT zetaTargets NAMESPACE zeta:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/zeta)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/zetaConfig.cmake.in

@@ -1,38 +1,79 @@
 include(GoogleTest)
 math(EXPR zeta_test_timeout "300 * ${ZETA_TIME_SCALE}")
 
-# Library tests: in-memory volumes, the renderer called directly.
-add_executable(zeta_tests
-  support/test_volumes.cpp
-  core/convention_test.cpp
-  vdb/span_walker_test.cpp
+# The tests TSan runs (tools/test.sh --sanitize thread runs ctest -R on the threaded ones):
+# a TSan build compiles only these files, the others' tests never run there.
+set(zeta_threaded_library_tests
   vdb/leaf_bricks_test.cpp
-  vdb/leaf_occupancy_test.cpp
-  vdb/density_volume_test.cpp
-  vdb/sandboxed_read_test.cpp
-  integrate/optical_table_test.cpp
-  integrate/ray_march_test.cpp
-  integrate/convergence_order_test.cpp
-  render/analytic_box_test.cpp
-  render/error_estimate_test.cpp
-  render/hard_cases_test.cpp
-  render/sparse_dense_test.cpp
   render/determinism_test.cpp
-  render/camera_test.cpp
   render/effects_test.cpp
-  render/vdb_render_parity_test.cpp
-  study/accuracy_study_test.cpp
-  scene/blackbody_test.cpp
-  scene/transfer_function_test.cpp
-  scene/scene_file_test.cpp
-  generate/fractal_cloud_test.cpp
-  render/image_parts_test.cpp
-  render/render_budget_test.cpp
-  zeta/render_api_test.cpp
-  zeta/frame_sequence_test.cpp
+  vdb_render/vdb_render_parity_test.cpp
+  image/image_parts_test.cpp
+  api/render_api_test.cpp
+  api/frame_sequence_test.cpp
 )
+set(zeta_threaded_cli_tests
+  cli/scene_cli_test.cpp
+  cli/pipeline_cli_test.cpp
+  cli/interrupt_cli_test.cpp
+)
+if(ZETA_SANITIZE STREQUAL "thread")
+  set(zeta_library_tests ${zeta_threaded_library_tests})
+  set(zeta_cli_tests ${zeta_threaded_cli_tests})
+else()
+  set(zeta_library_tests
+    core/convention_test.cpp
+    vdb/span_walker_test.cpp
+    vdb/leaf_bricks_test.cpp
+    vdb/leaf_occupancy_test.cpp
+    vdb/density_volume_test.cpp
+    vdb/sandboxed_read_test.cpp
+    integrate/optical_table_test.cpp
+    integrate/ray_march_test.cpp
+    integrate/convergence_order_test.cpp
+    render/analytic_box_test.cpp
+    render/hard_cases_test.cpp
+    render/sparse_dense_test.cpp
+    render/determinism_test.cpp
+    render/camera_test.cpp
+    render/effects_test.cpp
+    vdb_render/vdb_render_parity_test.cpp
+    accuracy/accuracy_study_test.cpp
+    accuracy/error_estimate_test.cpp
+    scene/blackbody_test.cpp
+    scene/transfer_function_test.cpp
+    scene/scene_file_test.cpp
+    generate/fractal_cloud_test.cpp
+    cli/front_end_test.cpp
+    image/image_parts_test.cpp
+    render/render_budget_test.cpp
+    api/render_api_test.cpp
+    api/frame_sequence_test.cpp
+  )
+  set(zeta_cli_tests
+    cli/cli_test.cpp
+    cli/scene_cli_test.cpp
+    cli/convert_cli_test.cpp
+    cli/pipeline_cli_test.cpp
+    cli/interrupt_cli_test.cpp
+    cli/corruption_cli_test.cpp
+    cli/fuzz_regression_test.cpp
+    cli/front_end_cli_test.cpp
+  )
+endif()
+
+# Test code is compiled at -O1 whatever the build type: it checks the library (built as
+# configured), and its own loops are small, while optimizing it fully took much of a build.
+# Floating-point results do not depend on the level (no -ffast-math; no FMA contraction on
+# baseline x86-64), so the tests check the same numbers.
+set(zeta_test_optimization -O1)
+
+# Library tests: in-memory volumes, the renderer called directly.
+add_executable(zeta_tests support/test_volumes.cpp ${zeta_library_tests})
+target_compile_options(zeta_tests PRIVATE ${zeta_test_optimization})
 target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(zeta_tests PRIVATE zeta_cli GTest::gtest_main)
+target_link_libraries(zeta_tests PRIVATE zeta_cli zeta_internal GTest::gtest_main)
+zeta_precompile(zeta_tests <gtest/gtest.h>)
 target_compile_definitions(zeta_tests PRIVATE
   ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
   ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
@@ -40,19 +81,11 @@ target_compile_definitions(zeta_tests PRIVATE
 gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
 
 # CLI tests: the real executable, run as a user would, on files written by the test.
-add_executable(zeta_cli_tests
-  support/test_volumes.cpp
-  support/cli_runner.cpp
-  cli/cli_test.cpp
-  cli/scene_cli_test.cpp
-  cli/convert_cli_test.cpp
-  cli/pipeline_cli_test.cpp
-  cli/interrupt_cli_test.cpp
-  cli/corruption_cli_test.cpp
-  cli/fuzz_regression_test.cpp
-)
+add_executable(zeta_cli_tests support/test_volumes.cpp support/cli_runner.cpp ${zeta_cli_tests})
+target_compile_options(zeta_cli_tests PRIVATE ${zeta_test_optimization})
 target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(zeta_cli_tests PRIVATE zeta_lib GTest::gtest_main)
+target_link_libraries(zeta_cli_tests PRIVATE zeta_internal GTest::gtest_main)
+zeta_precompile(zeta_cli_tests <gtest/gtest.h>)
 add_dependencies(zeta_cli_tests zeta)
 target_compile_definitions(zeta_cli_tests PRIVATE
   ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
@@ -76,4 +109,11 @@ add_test(NAME Install.ConsumerFindsZetaWithFindPackage
           -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -DPYTHON=${ZETA_PYTHON}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_consume.cmake)
 set_tests_properties(Install.ConsumerFindsZetaWithFindPackage PROPERTIES TIMEOUT 600)
+endif()
+
+# The folders include only the layers below them (tools/check_layers.py, docs/architecture.md).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Layering.FoldersIncludeOnlyTheLayersBelowThem
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
 endif()

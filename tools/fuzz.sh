@@ -19,7 +19,8 @@ seed="${3:-0}"  # 0: libFuzzer draws one
 case "$target" in vdb_render|scene_file|cli_options) ;; *) echo "tools/fuzz.sh: unknown target $target" >&2; exit 2 ;; esac
 
 tools/setup.sh
-CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
+generator=(); [ -f build-asan/CMakeCache.txt ] || generator=(-GNinja)
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
   -DZETA_SANITIZE=address,undefined -DZETA_FUZZ=ON >/dev/null
 cmake --build build-asan -j"$(nproc)" --target "fuzz_$target"
 

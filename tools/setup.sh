@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages zeta needs to build, test, benchmark (time: GNU time's -v for
+# Installs the Debian 12 packages zeta needs to build (ninja-build: tools/test.sh's generator,
+# whose .ninja_log says what each file cost), test, benchmark (time: GNU time's -v for
 # peak memory; libbenchmark-dev: Google Benchmark) and compare with vdb_render; the Python
 # module (pybind11-dev; libboost-python-dev to take python3-openvdb's grids; pytest) and the
 # farm recipe's GNU parallel; clang-14 with its sanitizer and libFuzzer runtimes for
@@ -8,7 +9,7 @@
 set -euo pipefail
 
 packages=(
-  cmake g++ make pkg-config
+  cmake g++ make ninja-build pkg-config
   libopenvdb-dev libboost-dev libboost-iostreams-dev
   libopenexr-dev libimath-dev libtbb-dev
   googletest libgtest-dev

@@ -21,8 +21,11 @@ elif [ $# -gt 0 ]; then
 fi
 
 tools/setup.sh
+# A new build folder gets Ninja (its .ninja_log times every file); an existing one keeps the
+# generator it was made with.
+generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 if [ -z "$sanitize" ]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON >/dev/null
+  cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON >/dev/null
   cmake --build build -j"$(nproc)"
   cd build
   ctest --output-on-failure -j"$(nproc)"
@@ -34,7 +37,7 @@ fi
 # tools/fuzz.sh fuzzes with (ZETA_FUZZ: the harnesses and coverage), so CI builds it once.
 fuzz=OFF
 [ "$build" = build-asan ] && fuzz=ON
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" $(generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \
   -DZETA_SANITIZE="$sanitize" -DZETA_FUZZ="$fuzz" >/dev/null
 targets=()
 # TSan runs the threaded tests only: the fuzz replays and benchmarks are not built for it.

@@ -11,6 +11,7 @@
 #include "core/ray_box.h"
 #include "integrate/optical_table.h"
 #include "integrate/quadrature.h"
+#include "support/tree_voxels.h"
 #include "vdb/dense_grid.h"
 #include "vdb/density_volume.h"
 #include "vdb/leaf_bricks.h"

@@ -4,22 +4,13 @@
 
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
-#include "core/error.h"
-#include "core/format.h"
-#include "generate/fractal_cloud.h"
-#include "render/atomic_file.h"
+#include "zeta/vdb_file.h"
 
-#include <openvdb/openvdb.h>
-
-#include <algorithm>
-#include <cctype>
 #include <chrono>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <string>
 
 namespace zeta::cli {
@@ -31,14 +22,6 @@ struct CloudArgs {
     std::string out;
     std::string radius, falloff, octaves, frequency, threshold, softness, density, seed, voxelSize;
 };
-
-bool
-hasVdbExtension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext == ".vdb";
-}
 
 FractalCloudSettings
 toSettings(const CloudArgs& a)
@@ -59,37 +42,16 @@ toSettings(const CloudArgs& a)
     return s;
 }
 
-double
-secondsSince(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 void
 run(const CloudArgs& a)
 {
-    // Decide the output before any work, so a bad path costs nothing and writes nothing.
-    if (!hasVdbExtension(a.out)) throw InputError("--out " + a.out + ": the output must end in .vdb");
-    const FractalCloudSettings s = toSettings(a);
-    checkWritable(a.out);
-    openvdb::initialize();
-
     const auto t0 = std::chrono::steady_clock::now();
-    const openvdb::FloatGrid::Ptr grid = makeFractalCloud(s);
-    const double generated = secondsSince(t0);
-    // Full precision: the renderer's accuracy checks compare against these exact values.
-    grid->setSaveFloatAsHalf(false);
-    writeAtomically(a.out, [&](const std::string& tmp) {
-        openvdb::io::File file(tmp);
-        file.write(openvdb::GridCPtrVec{grid});
-        file.close();
-    });
-    const double total = secondsSince(t0);
-
-    std::cout << "zeta: wrote " << a.out << " (grid '" << grid->getName() << "', " << grid->activeVoxelCount()
-              << " active voxels, index bbox " << boxText(grid->evalActiveVoxelBoundingBox()) << ", " << std::fixed
-              << std::setprecision(1) << double(grid->memUsage()) / double(1u << 20) << " MiB in memory, "
-              << generated << " s to generate, " << total << " s in all)\n";
+    const WrittenGrid w = writeFractalCloud(toSettings(a), a.out);
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const std::string& warning : w.warnings) std::cerr << "zeta: warning: " << warning << "\n";
+    std::cout << "zeta: wrote " << a.out << " (grid '" << w.name << "', " << w.activeVoxels
+              << " active voxels, index bbox " << w.indexBox << ", " << std::fixed << std::setprecision(1)
+              << w.memoryMiB << " MiB in memory, " << w.seconds << " s to generate, " << total << " s in all)\n";
 }
 
 } // namespace
@@ -101,23 +63,23 @@ addCloudCommand(CLI::App& app)
     const FractalCloudSettings d;
     CLI::App* cmd = app.add_subcommand(
         "cloud", "Generate a large sparse cloud (fractal noise carved into a sphere) and write it to a .vdb");
-    cmd->add_option("--out", args->out, "Output .vdb file (written whole or not at all)")->required();
+    cmd->add_option("-o,--out,--output", args->out, "Output .vdb file (written whole or not at all)")->required();
     cmd->add_option("--radius", args->radius,
-                    "Radius of the sphere, in voxels (default " + str(d.radius) + ": a bounding box of about " +
-                        str(2 * d.radius) + " voxels a side)");
+                    "Radius of the sphere, in voxels (default " + formatNumber(d.radius) + ": a bounding box of about " +
+                        formatNumber(2 * d.radius) + " voxels a side)");
     cmd->add_option("--falloff", args->falloff,
-                    "Width of the sphere's smooth edge, as a fraction of the radius (default " + str(d.falloff) + ")");
-    cmd->add_option("--octaves", args->octaves, "Octaves of fractal noise, 1 to 16 (default " + str(d.octaves) + ")");
+                    "Width of the sphere's smooth edge, as a fraction of the radius (default " + formatNumber(d.falloff) + ")");
+    cmd->add_option("--octaves", args->octaves, "Octaves of fractal noise, 1 to 16 (default " + formatNumber(d.octaves) + ")");
     cmd->add_option("--frequency", args->frequency,
-                    "Noise cycles per voxel of the lowest octave (default " + str(d.frequency) + ")");
+                    "Noise cycles per voxel of the lowest octave (default " + formatNumber(d.frequency) + ")");
     cmd->add_option("--threshold", args->threshold,
                     "Noise value in [-1, 1) below which the cloud is empty: higher is sparser (default " +
-                        str(d.threshold) + ")");
+                        formatNumber(d.threshold) + ")");
     cmd->add_option("--softness", args->softness,
-                    "Noise range over which the density rises from 0 to its peak (default " + str(d.softness) + ")");
-    cmd->add_option("--density", args->density, "Peak density (default " + str(d.density) + ")");
-    cmd->add_option("--seed", args->seed, "Seed of the noise (default " + str(d.seed) + ")");
-    cmd->add_option("--voxel-size", args->voxelSize, "World units per voxel (default " + str(d.voxelSize) + ")");
+                    "Noise range over which the density rises from 0 to its peak (default " + formatNumber(d.softness) + ")");
+    cmd->add_option("--density", args->density, "Peak density (default " + formatNumber(d.density) + ")");
+    cmd->add_option("--seed", args->seed, "Seed of the noise (default " + formatNumber(d.seed) + ")");
+    cmd->add_option("--voxel-size", args->voxelSize, "World units per voxel (default " + formatNumber(d.voxelSize) + ")");
     return [args] { run(*args); };
 }
 

@@ -1,8 +1,8 @@
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
-#include "core/error.h"
-#include "render/image_difference.h"
-#include "render/image_io.h"
+#include "zeta/error.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <iostream>
 #include <memory>

@@ -1,6 +1,6 @@
 #include "cli/interrupts.h"
 
-#include "render/atomic_file.h"
+#include "zeta/files.h"
 
 #include <unistd.h>
 

@@ -3,7 +3,7 @@
 /// @brief SIGINT and SIGTERM: a render stops cleanly and zeta exits 128 + the signal (130,
 /// 143); nothing partial is ever left, temporary files included.
 
-#include "render/render_control.h"
+#include "zeta/control.h"
 
 namespace zeta::cli {
 

@@ -7,8 +7,9 @@
 
 #include "cli/commands.h"
 #include "cli/interrupts.h"
-#include "core/error.h"
-#include "vdb/grid_catalog.h"
+#include "cli/parse_errors.h"
+#include "zeta/error.h"
+#include "zeta/vdb_file.h"
 #include "zeta/version.h"
 
 #include <csignal>
@@ -39,7 +40,7 @@ main(int argc, char** argv)
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::cerr << "zeta: error: " << e.what() << " (see zeta --help)\n";
+        std::cerr << "zeta: error: " << zeta::cli::explainParseError(app, e, argc, argv) << "\n";
         return 2;
     }
 

@@ -1,6 +1,6 @@
 #include "cli/commands.h"
-#include "core/error.h"
-#include "core/file_name.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
 #include "zeta/zeta.h"
 
 #include <iostream>
@@ -39,7 +39,7 @@ addMergeCommand(CLI::App& app)
     auto args = std::make_shared<MergeArgs>();
     CLI::App* cmd = app.add_subcommand(
         "merge", "Stitch EXR parts (--crop / --tile renders) into the whole image, bit-identical to a full render");
-    cmd->add_option("-o,--output", args->output, "The whole image, .exr")->required();
+    cmd->add_option("-o,--output,--out", args->output, "The whole image, .exr")->required();
     cmd->add_option("parts", args->parts, "The parts, .exr, covering every pixel once")->required();
     cmd->add_option("--frames", args->frames,
                     "Merge frames FIRST-LAST[:STEP] (or N): the output and every part hold a frame pattern "

@@ -1,10 +1,11 @@
 #include "cli/option_parsing.h"
 
-#include "core/error.h"
+#include "zeta/error.h"
 
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 namespace zeta::cli {
@@ -106,6 +107,14 @@ parseNumberList(const std::string& option, const std::string& text)
         values.push_back(v);
     }
     return values;
+}
+
+std::string
+formatNumber(double v)
+{
+    std::ostringstream os;
+    os << v;
+    return os.str();
 }
 
 } // namespace zeta::cli

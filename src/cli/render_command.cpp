@@ -4,8 +4,8 @@
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
 #include "cli/vdb_render_options.h"
-#include "core/error.h"
-#include "core/file_name.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
 #include "zeta/zeta.h"
 
 #include <algorithm>
@@ -57,14 +57,9 @@ toScene(const RenderArgs& a)
 {
     Scene scene = sceneFromArgs(a.scene, RenderSettings{});
     RenderSettings& s = scene.settings;
-    if (!a.quadrature.empty()) {
-        s.quadrature = a.quadrature == "max"      ? Quadrature::Max
-                       : a.quadrature == "exact"  ? Quadrature::Exact
-                       : a.quadrature == "linear" ? Quadrature::Linear
-                                                  : Quadrature::Riemann;
-    }
-    if (!a.zeta.empty()) s.zeta = a.zeta == "exact" ? ZetaMode::Exact : ZetaMode::Table;
-    if (!a.shadows.empty()) s.shadows = a.shadows == "cache" ? ShadowMode::Cache : ShadowMode::Exact;
+    if (!a.quadrature.empty()) s.quadrature = parseChoice<Quadrature>("--quadrature", a.quadrature);
+    if (!a.zeta.empty()) s.zeta = parseChoice<ZetaMode>("--zeta", a.zeta);
+    if (!a.shadows.empty()) s.shadows = parseChoice<ShadowMode>("--shadows", a.shadows);
     if (!a.tableSize.empty()) s.tableSize = parseInt("--table-size", a.tableSize, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (!a.step.empty()) s.stepVoxels = parseNumber("--step", a.step);
     if (!a.shadowStep.empty()) s.shadowStepVoxels = parseNumber("--shadow-step", a.shadowStep);
@@ -91,7 +86,6 @@ toScene(const RenderArgs& a)
             if (std::find(s.aovs.begin(), s.aovs.end(), aov) == s.aovs.end()) s.aovs.push_back(aov);
         }
     }
-    validate(s);  // ranges are checked here, once, with the same messages as for library callers
     return scene;
 }
 
@@ -147,14 +141,33 @@ printStats(const RenderOutput& r)
               << "terminated  " << s.terminated << " rays (transmittance below the cut-off)\n"
               << "capped      " << s.cappedRays << " rays at " << kMaxRaySamples << " samples (the per-ray cap)\n"
               << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
-              << "integrate   " << s.seconds << " s on " << s.threads << " threads\n"
+              << "integrate   " << s.seconds << " s on " << s.threads << (s.threads == 1 ? " thread\n" : " threads\n")
               << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
+    if (r.reference) {
+        std::cout << std::scientific << std::setprecision(3) << "reference   step " << std::defaultfloat
+                  << r.reference->stepVoxels << " voxels (" << (r.reference->converged ? "converged" : "not converged")
+                  << ": the last halving changed a pixel by " << std::scientific << r.reference->lastChange << ")\n";
+    }
+    std::cout << std::fixed << std::setprecision(3) << "total       " << r.seconds << " s\n";
     if (r.error) {
         const ErrorSummary& e = *r.error;
         std::cout << std::scientific << std::setprecision(3) << "error       estimated max " << e.maxError
                   << ", rms " << e.rmsError << " (Richardson, order " << e.order << ", step " << std::defaultfloat
                   << e.stepVoxels << " voxels, " << e.renders << " renders)\n";
     }
+}
+
+/// Prints a render's notice (a large render's estimate) on stderr, once however many renders
+/// an accuracy mode makes.
+NoticeCallback
+noticeOnce()
+{
+    auto said = std::make_shared<bool>(false);
+    return [said](const std::string& line) {
+        if (*said) return;
+        *said = true;
+        std::cerr << "zeta: note: " << line << "\n";
+    };
 }
 
 void
@@ -169,14 +182,14 @@ printWrote(const std::vector<Output>& outputs, const RenderOutput& result)
     std::cout << std::fixed << std::setprecision(3) << "zeta: wrote";
     for (const Output& out : outputs) std::cout << " " << out.path;
     std::cout << " (" << result.image.width << "x" << result.image.height << ", "
-              << result.stats.setupSeconds + result.stats.seconds << " s)\n";
+              << result.seconds << " s)\n";
 }
 
 /// Refuses options of the other model: each would be silently ignored.
 void
 checkModelOptions(const RenderArgs& a)
 {
-    const bool vdb = a.model == "vdb_render";
+    const bool vdb = parseChoice<Model>("--model", a.model) == Model::VdbRender;
     const VdbRenderArgs& v = a.vdb;
     const std::pair<const char*, bool> vdbOnly[] = {
         {"--absorb", !v.absorb.empty()},     {"--scatter", !v.scatter.empty()},   {"--light", !v.light.empty()},
@@ -214,7 +227,7 @@ vdbRenderJob(const RenderArgs& a)
     job.model = Model::VdbRender;
     job.vdbRender = vdbRenderSettings(a.vdb, a.step, a.scene.lookat, a.scene.up, a.scene.fov, a.scene.res,
                                       a.scene.threads);
-    job.vdbRender.shadowCache = a.shadows == "cache";
+    job.vdbRender.shadowCache = !a.shadows.empty() && parseChoice<ShadowMode>("--shadows", a.shadows) == ShadowMode::Cache;
     if (!a.vdb.cacheSpacing.empty() && !job.vdbRender.shadowCache) {
         throw InputError("--shadow-cache-spacing is an option of --shadows cache");
     }
@@ -239,15 +252,9 @@ zetaJob(const RenderArgs& a)
     if (isSceneFile(a.scene.input)) job.sceneFile = a.scene.input;
     RenderSettings& s = job.scene.settings;
     s.crop = cropOf(a, s.width, s.height);
-    if (!a.tolerance.empty()) {
-        job.accuracy.tolerance = parseNumber("--tolerance", a.tolerance);
-        if (!(*job.accuracy.tolerance > 0.0)) throw InputError("--tolerance " + a.tolerance + ": must be > 0");
-    }
+    if (!a.tolerance.empty()) job.accuracy.tolerance = parseNumber("--tolerance", a.tolerance);
     job.accuracy.reference = a.reference;
     job.accuracy.estimateError = a.estimateError;
-    if (a.reference && (a.estimateError || !a.tolerance.empty())) {
-        throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
-    }
     return job;
 }
 
@@ -259,7 +266,7 @@ runSequence(const RenderArgs& a, const RenderJob& job)
     options.range = FrameRange::parse(a.frames);
     const InterruptWatch watch;
     options.skipExisting = a.skipExisting;
-    options.skipMissing = a.missing == "skip";
+    options.skipMissing = parseChoice<MissingFrames>("--missing", a.missing) == MissingFrames::Skip;
     if (!a.framingFrame.empty()) {
         options.framingFrame = parseInt("--framing-frame", a.framingFrame, std::numeric_limits<int>::min(),
                                         std::numeric_limits<int>::max());
@@ -278,11 +285,15 @@ runSequence(const RenderArgs& a, const RenderJob& job)
             if (a.stats) printStats(*f.output);
             std::cout << std::fixed << std::setprecision(3) << f.input << " -> " << f.outputs.front();
             for (std::size_t k = 1; k < f.outputs.size(); ++k) std::cout << ", " << f.outputs[k];
-            std::cout << " (" << f.output->stats.setupSeconds + f.output->stats.seconds << " s)\n";
+            std::cout << " (" << f.output->seconds << " s)\n";
             break;
         }
         std::cout.flush();
-    }, RenderControl({}, &interruptToken()));
+    }, [] {
+        RenderControl control({}, &interruptToken());
+        control.notice = noticeOnce();
+        return control;
+    }());
 }
 
 /// The job the options describe, validated, before any file is read.
@@ -290,9 +301,9 @@ RenderJob
 jobOf(const RenderArgs& a)
 {
     checkModelOptions(a);
-    RenderJob job = a.model == "vdb_render" ? vdbRenderJob(a) : zetaJob(a);
+    RenderJob job = parseChoice<Model>("--model", a.model) == Model::VdbRender ? vdbRenderJob(a) : zetaJob(a);
     if (!a.crop.empty() || !a.tile.empty()) checkPartOutputs(job.scene.outputs);
-    if (job.model == Model::VdbRender) validate(job.vdbRender);
+    validate(job);  // the library's own checks, before any file is read
     return job;
 }
 
@@ -301,7 +312,8 @@ run(const RenderArgs& a)
 {
     const RenderJob job = jobOf(a);
     if (!a.frames.empty()) return runSequence(a, job);
-    if (a.skipExisting || a.missing != "error" || !a.framingFrame.empty()) {
+    if (a.skipExisting || parseChoice<MissingFrames>("--missing", a.missing) != MissingFrames::Error ||
+        !a.framingFrame.empty()) {
         throw InputError("--skip-existing, --missing and --framing-frame are options of --frames");
     }
 
@@ -311,7 +323,9 @@ run(const RenderArgs& a)
     const InterruptWatch watch;
     {
         auto bar = std::make_shared<ProgressBar>();
-        result = render(job, RenderControl([bar](double f) { bar->update(f); }, &interruptToken()));
+        RenderControl control([bar](double f) { bar->update(f); }, &interruptToken());
+        control.notice = noticeOnce();
+        result = render(job, control);
     }
     writeOutputs(result, job.scene.outputs);
     // A signal during the (atomic) write: the outputs are whole; stop with the signal's code.
@@ -325,65 +339,89 @@ run(const RenderArgs& a)
 
 namespace {
 
-/// Registers `zeta render` and its options on @a app, storing into @a args.
+/// Registers `zeta render` and its options on @a app, storing into @a args, in --help's groups.
 void
 addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
 {
     CLI::App* cmd = app.add_subcommand("render", "Render a fog volume or a scene file to OpenEXR (and/or PNG)");
-    addSceneOptions(cmd, args->scene, RenderSettings{});
-    cmd->add_option("-o,--output", args->output,
-                    "Output image: .exr (float RGBA and AOVs) or .png (8-bit sRGB); replaces a scene file's outputs");
-    cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG preview");
+    const RenderSettings d;
+    addSceneOptions(cmd, args->scene, d, true);
+    const std::string outputs = "Outputs";
+    cmd->add_option("-o,--output,--out", args->output,
+                    "Output image: .exr (float RGBA and AOVs) or .png (8-bit sRGB); replaces a scene file's outputs")
+        ->type_name("FILE")->group(outputs);
+    cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG preview")->type_name("FILE.png")->group(outputs);
     cmd->add_option("--aov", args->aov,
                     "Layers of the EXR beside RGBA, comma-separated: transmittance, emission, scatter (per light "
-                    "too when there are several), depth (half-opacity and mean distance), samples");
-    cmd->add_option("--model", args->model,
-                    "Optical model: zeta (default) or vdb_render (OpenVDB vdb_render's model, camera, option names "
-                    "and defaults, in index space)")
-        ->check(CLI::IsMember({"zeta", "vdb_render"}));
-    cmd->add_option("--quadrature", args->quadrature,
-                    "Rule: riemann, g=L(1-zeta) (default); max, g=L*tau*dt; exact, cell by cell (nearest); "
-                    "linear, tau linear between samples")
-        ->check(CLI::IsMember({"riemann", "max", "exact", "linear"}));
-    cmd->add_option("--offset", args->offset, "Where the sample sits in each step, in [0,1) (default 0.5: midpoint)");
-    cmd->add_flag("--jitter", args->jitter, "Draw the offset per pixel from a seeded hash (turns banding into noise)");
-    cmd->add_option("--seed", args->seed, "Seed of --jitter (default 0)");
+                    "too when there are several), depth (half-opacity and mean distance), samples")
+        ->type_name("NAME,...")->group(outputs);
+    cmd->add_flag("--stats", args->stats, "Print the effects, rays, samples, spans, skipped length, time and rate")
+        ->group(outputs);
+    cmd->add_option("--model", args->model, "Optical model: " + choiceHelp(Model::Zeta))
+        ->type_name(choiceType<Model>())->group("Input and model");
+
+    const std::string numerics = "Numerics (zeta model)";
+    cmd->add_option("--quadrature", args->quadrature, "Rule: " + choiceHelp(d.quadrature))
+        ->type_name(choiceType<Quadrature>())->group(numerics);
+    cmd->add_option("--step", args->step,
+                    "Step, in voxels of the shortest voxel edge (default " + formatNumber(d.stepVoxels) +
+                        "; --model vdb_render: " + formatNumber(VdbRenderSettings{}.step) + ")")
+        ->type_name("VOXELS")->group(numerics);
+    cmd->add_option("--offset", args->offset,
+                    "Where the sample sits in each step, in [0,1) (default " + formatNumber(d.offset) + ": midpoint)")
+        ->type_name("FRACTION")->group(numerics);
+    cmd->add_flag("--jitter", args->jitter, "Draw the offset per pixel from a seeded hash (turns banding into noise)")
+        ->group(numerics);
+    cmd->add_option("--seed", args->seed, "Seed of --jitter (default " + std::to_string(d.seed) + ")")
+        ->type_name("UINT64")->group(numerics);
+    cmd->add_option("--zeta", args->zeta, "Per-step opacity: " + choiceHelp(d.zeta))
+        ->type_name(choiceType<ZetaMode>())->group(numerics);
+    cmd->add_option("--table-size", args->tableSize,
+                    "Intervals of the opacity table (default " + std::to_string(d.tableSize) + ")")
+        ->type_name("INT")->group(numerics);
+    cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path")
+        ->group(numerics);
+
+    const std::string lights = "Lights and shadows";
+    cmd->add_option("--shadows", args->shadows, "Shadow transmittance: " + choiceHelp(d.shadows))
+        ->type_name(choiceType<ShadowMode>())->group(lights);
+    cmd->add_option("--shadow-step", args->shadowStep,
+                    "Shadow-ray step, in voxels (default " + formatNumber(d.shadowStepVoxels) + ")")
+        ->type_name("VOXELS")->group(lights);
+
+    const std::string accuracy = "Accuracy (zeta model)";
     cmd->add_flag("--reference", args->reference,
                   "Render the converged reference instead (double, exact exp, no cut-off; exact rule for nearest, "
-                  "linear rule halving the step until no pixel changes by more than 1e-7 for trilinear)");
-    cmd->add_option("--zeta", args->zeta, "Per-step opacity: table (precomputed) or exact (expm1 per sample)")
-        ->check(CLI::IsMember({"table", "exact"}));
-    cmd->add_option("--table-size", args->tableSize, "Intervals of the opacity table (default 4096)");
-    cmd->add_option("--step", args->step,
-                    "Step, in voxels of the shortest voxel edge (default 0.5; --model vdb_render: 1)");
-    cmd->add_option("--shadows", args->shadows,
-                    "Shadow transmittance: exact (a shadow ray per sample and light, default) or cache (directional "
-                    "lights: blended from the voxels around the sample, each voxel's shadow ray cast the first time a "
-                    "sample needs it)")
-        ->check(CLI::IsMember({"exact", "cache"}));
-    cmd->add_option("--shadow-step", args->shadowStep, "Shadow-ray step, in voxels (default 1)");
+                  "linear rule halving the step until no pixel changes by more than 1e-7 for trilinear)")
+        ->group(accuracy);
     cmd->add_flag("--estimate-error", args->estimateError,
                   "Also render at half the step and write a per-pixel error estimate as the EXR layer 'error' "
-                  "(Richardson); --stats prints its max and RMS");
+                  "(Richardson); --stats prints its max and RMS")
+        ->group(accuracy);
     cmd->add_option("--tolerance", args->tolerance,
-                    "Pick the step so that the estimated max error stays below this (starting from --step)");
-    cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path");
-    cmd->add_flag("--stats", args->stats, "Print the effects, rays, samples, spans, skipped length, time and rate");
+                    "Pick the step so that the estimated max error stays below this (starting from --step)")
+        ->type_name("ERROR")->group(accuracy);
+
+    const std::string farm = "Farm tiles and sequences";
     cmd->add_option("--crop", args->crop,
                     "Render only pixels X0,Y0,X1,Y1 of the image (X1, Y1 exclusive; row 0 at the top) into an EXR "
-                    "whose data window they are; zeta merge stitches parts");
-    cmd->add_option("--tile", args->tile, "Render tile I of N (from 0): the image cut into N bands of rows");
+                    "whose data window they are; zeta merge stitches parts")
+        ->type_name("X0,Y0,X1,Y1")->group(farm);
+    cmd->add_option("--tile", args->tile, "Render tile I of N (from 0): the image cut into N bands of rows")
+        ->type_name("I/N")->group(farm);
     cmd->add_option("--frames", args->frames,
                     "Render frames FIRST-LAST[:STEP] (or N): the input and every output hold a frame pattern "
-                    "(####, %04d or $F4), replaced per frame");
+                    "(####, %04d or $F4), replaced per frame")
+        ->type_name("RANGE")->group(farm);
     cmd->add_flag("--skip-existing", args->skipExisting,
-                  "With --frames: leave frames whose outputs exist (resume an interrupted sequence)");
+                  "With --frames: leave frames whose outputs exist (resume an interrupted sequence)")
+        ->group(farm);
     cmd->add_option("--framing-frame", args->framingFrame,
                     "With --frames: the frame whose volume frames the automatic camera (default: the first); farm "
-                    "jobs rendering parts of a range give its first frame");
-    cmd->add_option("--missing", args->missing,
-                    "With --frames: a missing input frame is an error (default) or skipped")
-        ->check(CLI::IsMember({"error", "skip"}));
+                    "jobs rendering parts of a range give its first frame")
+        ->type_name("FRAME")->group(farm);
+    cmd->add_option("--missing", args->missing, "With --frames: " + choiceHelp(MissingFrames::Error))
+        ->type_name(choiceType<MissingFrames>())->group(farm);
     addVdbRenderOptions(cmd, args->vdb);
 }
 

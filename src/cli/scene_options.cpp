@@ -1,9 +1,10 @@
 #include "cli/scene_options.h"
 
 #include "cli/option_parsing.h"
-#include "core/error.h"
-#include "core/file_name.h"
-#include "scene/scene_file.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
+#include "zeta/scene_file.h"
+#include "zeta/vdb_render.h"
 
 #include <algorithm>
 #include <cctype>
@@ -13,19 +14,6 @@
 
 namespace zeta::cli {
 
-namespace {
-
-void
-warnSanitized(const DensityVolume& volume)
-{
-    if (volume.badVoxels().total() > 0 || volume.badVoxels().badBackground) {
-        std::cerr << "zeta: warning: " << volume.label() << ": " << volume.badVoxels().describe()
-                  << " rendered as 0 (--sanitize)\n";
-    }
-}
-
-} // namespace
-
 bool
 isSceneFile(const std::string& path)
 {
@@ -33,28 +21,56 @@ isSceneFile(const std::string& path)
 }
 
 void
-addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& defaults)
+addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& d, bool vdbRender)
 {
-    const std::string res = std::to_string(defaults.width) + "x" + std::to_string(defaults.height);
-    cmd->add_option("input", args.input, "Input: a .vdb file, or a .json scene file (docs/scene-file.md)")->required();
-    cmd->add_option("--grid", args.grid, "Density grid: NAME or NAME[K] (default: 'density', else the first scalar grid)");
-    cmd->add_option("--sampler", args.sampler, "Reconstruction: trilinear or nearest (default trilinear)")
-        ->check(CLI::IsMember({"trilinear", "nearest"}));
+    const VdbRenderSettings v;
+    // What an option means under --model vdb_render, where the command has that model.
+    auto vdb = [vdbRender](const std::string& text) { return vdbRender ? "; --model vdb_render: " + text : ""; };
+    const std::string res = std::to_string(d.width) + "x" + std::to_string(d.height);
+    const std::string vdbRes = std::to_string(v.width) + "x" + std::to_string(v.height);
+    const std::string input = "Input and model";
+    cmd->add_option("input", args.input, "Input: a .vdb file, or a .json scene file (docs/scene-file.md)")
+        ->required()->type_name("FILE")->group(input);
+    cmd->add_option("--grid", args.grid, "Density grid: NAME or NAME[K] (default: 'density', else the first scalar grid)")
+        ->type_name("NAME")->group(input);
+    cmd->add_flag("--from-level-set", args.fromLevelSet,
+                  "Render a level-set grid as the fog volume sdfToFogVolume makes of it")->group(input);
+    cmd->add_flag("--sanitize", args.sanitize, "Render NaN, infinite and negative voxels as 0 instead of refusing")
+        ->group(input);
+
+    const std::string medium = "Medium (zeta model)";
+    cmd->add_option("--sampler", args.sampler, "Reconstruction: " + choiceHelp(d.sampler))
+        ->type_name(choiceType<SamplerKind>())->group(medium);
     cmd->add_option("--extinction", args.extinction,
-                    "Absorption per unit density, per world unit, with no scattering (default 1)");
+                    "Absorption per unit density, per world unit, with no scattering (default 1)")
+        ->type_name("SIGMA")->group(medium);
     cmd->add_option("--emission", args.emission,
-                    "Constant source radiance L as R,G,B (default 1,1,1 for a .vdb input, 0 in scene files)");
-    cmd->add_option("--background", args.background, "Background I0 as R,G,B (default 0,0,0)");
-    cmd->add_option("--min-transmittance", args.minTransmittance, "Stop a ray when T falls below this; 0 never (default 1e-6)");
-    cmd->add_option("--eye", args.eye, "Camera position X,Y,Z in world units (default: frame the volume)");
-    cmd->add_option("--lookat", args.lookat, "Point the camera looks at X,Y,Z (default: the volume's centre)");
-    cmd->add_option("--up", args.up, "Up direction X,Y,Z (default 0,1,0)");
-    cmd->add_option("--fov", args.fov, "Vertical field of view in degrees (default 40)");
-    cmd->add_option("--ortho", args.ortho, "Orthographic camera of this world width");
-    cmd->add_option("--res", args.res, "Image size WxH (default " + res + ")");
-    cmd->add_option("--threads", args.threads, "Threads (default 0: all cores)");
-    cmd->add_flag("--from-level-set", args.fromLevelSet, "Render a level-set grid as the fog volume sdfToFogVolume makes of it");
-    cmd->add_flag("--sanitize", args.sanitize, "Render NaN, infinite and negative voxels as 0 instead of refusing");
+                    "Constant source radiance L as R,G,B (default 1,1,1 for a .vdb input, 0 in scene files)")
+        ->type_name("R,G,B")->group(medium);
+    cmd->add_option("--background", args.background, "Background I0 as R,G,B (default 0,0,0)")
+        ->type_name("R,G,B")->group(medium);
+    cmd->add_option("--min-transmittance", args.minTransmittance,
+                    "Stop a ray when T falls below this; 0 never (default " + formatNumber(d.minTransmittance) + ")")
+        ->type_name("T")->group(medium);
+
+    const std::string camera = "Camera and image";
+    cmd->add_option("--eye", args.eye, "Camera position X,Y,Z in world units (default: frame the volume)")
+        ->type_name("X,Y,Z")->group(camera);
+    cmd->add_option("--lookat", args.lookat,
+                    "Point the camera looks at X,Y,Z (default: the volume's centre" + vdb("the centre of the active voxels") +
+                        ")")
+        ->type_name("X,Y,Z")->group(camera);
+    cmd->add_option("--up", args.up, "Up direction X,Y,Z (default 0,1,0)")->type_name("X,Y,Z")->group(camera);
+    cmd->add_option("--fov", args.fov,
+                    "Vertical field of view in degrees (default " +
+                        formatNumber(d.camera.fovDegrees.value_or(CameraSettings::kDefaultFovDegrees)) +
+                        vdb("horizontal, replacing --focal") + ")")
+        ->type_name("DEGREES")->group(camera);
+    cmd->add_option("--ortho", args.ortho, "Orthographic camera of this world width (zeta model)")
+        ->type_name("WIDTH")->group(camera);
+    cmd->add_option("--res", args.res, "Image size WxH (default " + res + vdb(vdbRes) + ")")
+        ->type_name("WxH")->group(camera);
+    cmd->add_option("--threads", args.threads, "Threads (default 0: all cores)")->type_name("INT")->group(camera);
 }
 
 Scene
@@ -74,7 +90,7 @@ sceneFromArgs(const SceneArgs& a, const RenderSettings& defaults)
     if (!a.grid.empty()) scene.volume.density = a.grid;
     if (a.sanitize) scene.volume.sanitize = true;
     if (a.fromLevelSet) scene.volume.fromLevelSet = true;
-    if (!a.sampler.empty()) s.sampler = a.sampler == "nearest" ? SamplerKind::Nearest : SamplerKind::Trilinear;
+    if (!a.sampler.empty()) s.sampler = parseChoice<SamplerKind>("--sampler", a.sampler);
     if (!a.extinction.empty()) {
         const double sigma = parseNumber("--extinction", a.extinction);
         if (!(sigma >= 0.0)) throw InputError("--extinction " + a.extinction + ": must be finite and >= 0");
@@ -92,15 +108,6 @@ sceneFromArgs(const SceneArgs& a, const RenderSettings& defaults)
     if (!a.res.empty()) std::tie(s.width, s.height) = parseResolution("--res", a.res);
     if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, std::numeric_limits<int>::min(), kAnyInt);
     return scene;
-}
-
-VolumeScene
-loadVolumeScene(const Scene& scene)
-{
-    VolumeScene vs = VolumeScene::load(scene);
-    warnSanitized(vs.density);
-    if (vs.field) warnSanitized(*vs.field);
-    return vs;
 }
 
 } // namespace zeta::cli

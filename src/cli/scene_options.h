@@ -4,9 +4,8 @@
 /// a .json scene file) and grid, the sampler, the medium, the camera, the image size and
 /// the threads. Given with a scene file, each overrides what the file says.
 
-#include "render/render_settings.h"
-#include "render/volume_scene.h"
-#include "scene/scene.h"
+#include "zeta/scene.h"
+#include "zeta/settings.h"
 
 #include <CLI/CLI.hpp>
 
@@ -28,7 +27,8 @@ bool isSceneFile(const std::string& path);
 
 /// @brief Registers the input positional and the scene options on @a cmd, storing into @a args.
 /// @param defaults the command's defaults, named in the help text (e.g. its image size).
-void addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& defaults);
+/// @param vdbRender whether the command has --model vdb_render, whose defaults the help names too.
+void addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& defaults, bool vdbRender);
 
 /// @brief The scene @a args describe: the scene file they name with every given option
 /// overriding it, or the .vdb file with the CLI's emission-absorption model (absorption 1,
@@ -36,9 +36,5 @@ void addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& defau
 /// @details Values are parsed strictly (InputError naming the option); ranges are left to
 /// validate(), which the caller runs once its own options are in.
 Scene sceneFromArgs(const SceneArgs& args, const RenderSettings& defaults);
-
-/// @brief Loads the grids @a scene binds, warning on stderr about voxels sanitize replaced.
-/// @throw InputError naming the file and grid for any problem.
-VolumeScene loadVolumeScene(const Scene& scene);
 
 } // namespace zeta::cli

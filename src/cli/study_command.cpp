@@ -2,9 +2,9 @@
 #include "cli/option_parsing.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
-#include "core/error.h"
-#include "render/atomic_file.h"
-#include "study/accuracy_study.h"
+#include "zeta/accuracy_study.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -45,14 +45,6 @@ struct StudyArgs {
     SceneArgs scene;
     std::string out, repeats, steps, tolerances;
 };
-
-std::string
-formatNumber(double v)
-{
-    std::ostringstream os;
-    os << v;
-    return os.str();
-}
 
 RenderSettings
 studyDefaults()
@@ -149,7 +141,7 @@ plot(const std::string& csv, const std::string& png, const std::string& title, c
 void
 printReference(const StudyReference& r)
 {
-    std::cout << "reference: " << quadratureName(r.rule) << " rule, exact exp, no early termination";
+    std::cout << "reference: " << nameOf(r.rule) << " rule, exact exp, no early termination";
     if (r.stepVoxels > 0.0) {
         std::cout << ", step " << stepText(r.stepVoxels) << " voxel (last halving changed a pixel channel by at most "
                   << std::setprecision(2) << std::scientific << r.lastChange << std::defaultfloat << ")";
@@ -171,14 +163,13 @@ run(const StudyArgs& a)
     const std::string toleranceCsvPath = (fs::path(a.out) / "tolerance.csv").string();
     const std::string tolerancePng = (fs::path(a.out) / "tolerance.png").string();
 
-    const VolumeScene volume = loadVolumeScene(sceneFile);
-    prepareOutFolder(a.out, {csv, png, toleranceCsvPath, tolerancePng});
-
     StudyResult result;
     {
         auto bar = std::make_shared<ProgressBar>();
-        result = runStudy(volume, scene, plan, [bar](double f) { bar->update(f); });
+        result = runStudy(sceneFile, plan, [bar](double f) { bar->update(f); });
     }
+    for (const std::string& w : result.warnings) std::cerr << "zeta: warning: " << w << "\n";
+    prepareOutFolder(a.out, {csv, png, toleranceCsvPath, tolerancePng});
     if (!result.reference.converged) {
         std::cerr << "zeta: warning: the reference did not converge: halving the step to "
                   << stepText(result.reference.stepVoxels) << " voxel still changed a pixel by "
@@ -186,13 +177,13 @@ run(const StudyArgs& a)
     }
     writeStudyCsv(result, csv);
     writeToleranceCsv(result, toleranceCsvPath);
-    const std::string sampler = scene.sampler == SamplerKind::Nearest ? "nearest" : "trilinear";
+    const std::string sampler(nameOf(scene.sampler));
     const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
-    const std::string title = volume.density.label() + ", " + size + ", " + sampler;
+    const std::string title = result.label + ", " + size + ", " + sampler;
     const bool plotted = plot(csv, png, title, kPlotModeStudy);
     const bool plottedTolerance = plot(toleranceCsvPath, tolerancePng, title, kPlotModeTolerance);
 
-    std::cout << "zeta study: " << volume.density.label() << ", " << size << ", " << sampler << " sampler, "
+    std::cout << "zeta study: " << result.label << ", " << size << ", " << sampler << " sampler, "
               << (plan.repeats == 1 ? "one render a run" : "median of " + std::to_string(plan.repeats) + " renders a run")
               << "\n";
     printReference(result.reference);
@@ -213,8 +204,8 @@ addStudyCommand(CLI::App& app)
     auto args = std::make_shared<StudyArgs>();
     CLI::App* cmd = app.add_subcommand(
         "study", "What accuracy costs in time: every rule, step and opacity mode, timed and compared with the reference");
-    addSceneOptions(cmd, args->scene, studyDefaults());
-    cmd->add_option("--out", args->out,
+    addSceneOptions(cmd, args->scene, studyDefaults(), false);
+    cmd->add_option("-o,--out,--output", args->out,
                     "Folder for study.csv, study.png, tolerance.csv and tolerance.png (created if missing)")
         ->required();
     std::string steps;

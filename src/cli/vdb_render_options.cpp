@@ -1,7 +1,7 @@
 #include "cli/vdb_render_options.h"
 
 #include "cli/option_parsing.h"
-#include "core/error.h"
+#include "zeta/error.h"
 
 #include <limits>
 #include <tuple>
@@ -29,28 +29,38 @@ parseColour(const std::string& option, const std::string& text)
 void
 addVdbRenderOptions(CLI::App* cmd, VdbRenderArgs& args)
 {
-    const std::string model = " (--model vdb_render)";
-    cmd->add_option("--absorb", args.absorb, "Absorption per unit density per voxel, R,G,B (vdb_render default 0.1)" + model);
-    cmd->add_option("--scatter", args.scatter, "Scattering per unit density per voxel, R,G,B (vdb_render default 1.5)" + model);
-    cmd->add_option("--light", args.light,
-                    "Direction toward the light X,Y,Z[,R,G,B] (vdb_render default 0.3,0.3,0,0.7,0.7,0.7; "
-                    "colour 0.7,0.7,0.7 when omitted)" + model);
-    cmd->add_option("--gain", args.gain, "Shadow-ray multiple-scattering gain (vdb_render default 0.2)" + model);
-    cmd->add_option("--cutoff", args.cutoff, "Density and transmittance cutoff (vdb_render default 0.005)" + model);
-    cmd->add_option("--shadowstep", args.shadowstep, "Shadow-ray step in voxels (vdb_render default 3)" + model);
-    cmd->add_option("--shadow-cache-spacing", args.cacheSpacing,
-                    "With --shadows cache: node spacing of the shadow cache in voxels, 1, 2, 4 or 8 (default 1)" +
-                        model);
-    cmd->add_option("--translate", args.translate, "Camera position X,Y,Z in world units (vdb_render default 0,0,0)" + model);
-    cmd->add_option("--rotate", args.rotate,
-                    "Camera rotation X,Y,Z in degrees, applied X then Y then Z (vdb_render default: look at the "
-                    "centre of the active voxels)" + model);
-    cmd->add_option("--focal", args.focal, "Perspective focal length in mm (vdb_render default 50)" + model);
-    cmd->add_option("--aperture", args.aperture, "Perspective frame width in mm (vdb_render default 41.2136)" + model);
-    cmd->add_option("--camera", args.camera, "Camera: persp or ortho (vdb_render default persp)" + model);
-    cmd->add_option("--frame", args.frame, "Orthographic frame width in world units (vdb_render default 1)" + model);
-    cmd->add_option("--near", args.near, "Near plane depth in world units (vdb_render default 0.001)" + model);
-    cmd->add_option("--far", args.far, "Far plane depth in world units (vdb_render default 3.4e38)" + model);
+    const VdbRenderSettings d;
+    const std::string group = "vdb_render model (--model vdb_render; defaults are vdb_render's)";
+    auto add = [&](const char* name, std::string& value, const std::string& help, const char* type) {
+        cmd->add_option(name, value, help)->type_name(type)->group(group);
+    };
+    add("--absorb", args.absorb, "Absorption per unit density per voxel (default " + formatNumber(d.absorb[0]) + ")",
+        "R,G,B");
+    add("--scatter", args.scatter, "Scattering per unit density per voxel (default " + formatNumber(d.scatter[0]) + ")",
+        "R,G,B");
+    add("--light", args.light,
+        "Direction toward the light, and its colour (default 0.3,0.3,0,0.7,0.7,0.7; colour 0.7,0.7,0.7 when omitted)",
+        "X,Y,Z[,R,G,B]");
+    add("--gain", args.gain, "Shadow-ray multiple-scattering gain (default " + formatNumber(d.gain) + ")", "GAIN");
+    add("--cutoff", args.cutoff, "Density and transmittance cutoff (default " + formatNumber(d.cutoff) + ")", "CUTOFF");
+    add("--shadowstep", args.shadowstep, "Shadow-ray step in voxels (default " + formatNumber(d.shadowStep) + ")",
+        "VOXELS");
+    add("--shadow-cache-spacing", args.cacheSpacing,
+        "With --shadows cache: node spacing of the shadow cache in voxels, 1, 2, 4 or 8 (default " +
+            std::to_string(d.shadowCacheSpacing) + ")",
+        "VOXELS");
+    add("--translate", args.translate, "Camera position in world units (default 0,0,0)", "X,Y,Z");
+    add("--rotate", args.rotate,
+        "Camera rotation in degrees, applied X then Y then Z (default: look at the centre of the active voxels)",
+        "X,Y,Z");
+    add("--focal", args.focal, "Perspective focal length in mm (default " + formatNumber(d.focal) + ")", "MM");
+    add("--aperture", args.aperture, "Perspective frame width in mm (default " + formatNumber(d.aperture) + ")", "MM");
+    cmd->add_option("--camera", args.camera, "Camera: persp (default) or ortho")
+        ->type_name("persp|ortho")->group(group);
+    add("--frame", args.frame, "Orthographic frame width in world units (default " + formatNumber(d.frame) + ")",
+        "WIDTH");
+    add("--near", args.near, "Near plane depth in world units (default " + formatNumber(d.nearPlane) + ")", "DEPTH");
+    add("--far", args.far, "Far plane depth in world units (default " + formatNumber(d.farPlane) + ")", "DEPTH");
 }
 
 VdbRenderSettings
@@ -77,11 +87,7 @@ vdbRenderSettings(const VdbRenderArgs& a, const std::string& step, const std::st
     if (!step.empty()) s.step = parseNumber("--step", step);
     if (!a.shadowstep.empty()) s.shadowStep = parseNumber("--shadowstep", a.shadowstep);
     if (!a.cacheSpacing.empty()) s.shadowCacheSpacing = parseInt("--shadow-cache-spacing", a.cacheSpacing, 1, 8);
-    if (a.camera == "ortho" || a.camera == "orthographic") {
-        s.camera = VdbRenderCamera::Orthographic;
-    } else if (!a.camera.empty() && a.camera != "persp" && a.camera != "perspective") {
-        throw InputError("--camera '" + a.camera + "': expected persp or ortho");
-    }
+    if (!a.camera.empty()) s.camera = parseChoice<VdbRenderCamera>("--camera", a.camera);
     if (!a.translate.empty()) s.translate = parseVec3("--translate", a.translate);
     if (!a.rotate.empty()) s.rotate = parseVec3("--rotate", a.rotate);
     if (!lookat.empty()) s.lookat = parseVec3("--lookat", lookat);

@@ -3,7 +3,7 @@
 /// @brief The options of `zeta render --model vdb_render`: vdb_render's names, meanings and
 /// defaults, parsed strictly.
 
-#include "render/vdb_render_model.h"
+#include "zeta/vdb_render.h"
 
 #include <CLI/CLI.hpp>
 

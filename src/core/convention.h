@@ -10,14 +10,13 @@
 /// clips rays to the volume derives its boxes from the functions below, never on its own.
 
 #include "core/hot_inline.h"
+#include "zeta/options.h"
 
 #include <openvdb/openvdb.h>
 
 #include <cmath>
 
 namespace zeta {
-
-enum class SamplerKind { Nearest, Trilinear };
 
 /// @brief floor(x) as an int, for x within int's range (index coordinates always are).
 /// @details Why not int(std::floor(x)): on baseline x86-64 (no SSE4.1 round) std::floor

@@ -1,8 +1,8 @@
-#include "generate/fractal_cloud.h"
+#include "zeta/fractal_cloud.h"
 
-#include "core/error.h"
 #include "core/format.h"
 #include "core/parallel_for.h"
+#include "zeta/error.h"
 
 #include <openvdb/tools/Prune.h>
 
@@ -22,8 +22,6 @@ namespace {
 
 using LeafT = openvdb::FloatTree::LeafNodeType;
 
-/// Most octaves accepted: 16 doublings span a factor 32768 in frequency, more than any grid.
-constexpr int kMaxOctaves = 16;
 /// Each octave doubles the frequency (lacunarity 2) and halves the amplitude (gain 0.5).
 constexpr double kLacunarity = 2.0;
 constexpr double kGain = 0.5;
@@ -363,7 +361,7 @@ validate(const FractalCloudSettings& s)
         fail("--radius " + str(s.radius) + ": must be 1 to " + str(kMaxFractalCloudRadius) + " (voxels)");
     }
     if (!(s.falloff > 0.0 && s.falloff <= 1.0)) fail("--falloff " + str(s.falloff) + ": must be in (0, 1]");
-    if (s.octaves < 1 || s.octaves > kMaxOctaves) fail("--octaves " + str(s.octaves) + ": must be 1 to " + str(kMaxOctaves));
+    if (s.octaves < 1 || s.octaves > kMaxFractalCloudOctaves) fail("--octaves " + str(s.octaves) + ": must be 1 to " + str(kMaxFractalCloudOctaves));
     if (!(s.frequency > 0.0 && std::isfinite(s.frequency))) {
         fail("--frequency " + str(s.frequency) + ": must be > 0 (cycles per voxel)");
     }

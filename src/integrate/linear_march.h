@@ -45,9 +45,6 @@ marchRayLinear(const RayLattice& ray, SpansT&& spans, DensityF&& density, Source
     RayResult r;
     const double dt = ray.dt, bg = m.backgroundValue;
     const double sigmaDt = m.sigmaPerValue * dt;
-    const std::int64_t K = ray.fullSteps();
-    const double tailLength = ray.length - double(K) * dt;
-    const double tTail = double(K) * dt + ray.offset * tailLength;
 
     // The node before the next segment; the entry's value is read once the first span is known.
     double tPrev = 0.0, vPrev = bg;
@@ -74,39 +71,39 @@ marchRayLinear(const RayLattice& ray, SpansT&& spans, DensityF&& density, Source
         const openvdb::Vec3d p = ray.at(t);
         return segment(t, density(p), source(p), fullStep);
     };
-    // Background nodes next .. k1-1: one mixed segment onto the first, then a closed-form run.
-    std::int64_t next = 0;
-    auto gap = [&](std::int64_t k1) {
-        if (k1 <= next) return false;
-        if (segment(ray.sampleTime(next), bg, m.Le, next > 0)) return true;
-        const bool stop = detail::addHomogeneousRun<RiemannRule>(r, k1 - next - 1, sigmaDt * bg, zeta, m);
-        tPrev = ray.sampleTime(k1 - 1);
-        next = k1;
+    // Background nodes first .. first+count-1: one mixed segment onto the first, then a
+    // closed-form run.
+    auto gap = [&](std::int64_t first, std::int64_t count) {
+        if (segment(ray.sampleTime(first), bg, m.Le, first > 0)) return true;
+        const bool stop = detail::addHomogeneousRun<RiemannRule>(r, count - 1, sigmaDt * bg, zeta, m);
+        tPrev = ray.sampleTime(first + count - 1);
         return stop;
     };
-
-    bool tailInSpan = false, exitInSpan = false;
-    while (auto span = spans.next()) {
+    bool exitInSpan = false;
+    auto onSpan = [&](const Span& span) {
         ++r.spans;
-        r.spanLength += std::min(span->t1, ray.length) - std::max(span->t0, 0.0);
+        r.spanLength += std::min(span.t1, ray.length) - std::max(span.t0, 0.0);
         if (first) {
-            if (span->t0 <= 0.0) {
+            if (span.t0 <= 0.0) {
                 ++r.samples;
                 vPrev = density(ray.at(0.0));
                 LPrev = source(ray.at(0.0));
             }
             first = false;
         }
-        tailInSpan = tailInSpan || (span->t0 <= tTail && tTail < span->t1);
-        exitInSpan = exitInSpan || (span->t0 <= ray.length && ray.length <= span->t1);
-        const auto [k0, k1] = ray.samplesIn(*span, next, K);
-        if (gap(k0)) return r.terminated = true, r;
+        exitInSpan = exitInSpan || (span.t0 <= ray.length && ray.length <= span.t1);
+        return false;
+    };
+    auto onSamples = [&](std::int64_t k0, std::int64_t k1) {
         for (std::int64_t k = k0; k < k1; ++k) {
-            if (node(ray.sampleTime(k), k > 0)) return r.terminated = true, r;
+            if (node(ray.sampleTime(k), k > 0)) return true;
         }
-        next = k1;
-    }
-    if (gap(K)) return r.terminated = true, r;
+        return false;
+    };
+    const LatticeEnd end = walkLattice(ray, spans, onSpan, gap, onSamples);
+    if (end.stopped) return r.terminated = true, r;
+    const double tailLength = end.tailLength, tTail = end.tTail;
+    const bool tailInSpan = end.tailInSpan;
     if (tailLength > 0.0 && (tailInSpan ? node(tTail, false) : segment(tTail, bg, m.Le, false))) {
         return r.terminated = true, r;
     }

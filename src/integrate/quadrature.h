@@ -7,33 +7,13 @@
 /// The rules differ only in g_i for a source L_i constant over the step.
 
 #include "integrate/optical_table.h"
+#include "zeta/options.h"
 
 #include <cmath>
 #include <numbers>
 
 namespace zeta {
 
-/// The rules, all over the same span walk and sample lattice:
-/// - Riemann: point samples, g = L (1 - zeta) (the default);
-/// - Max: point samples, g = L tau dt (Max 1995), for comparison;
-/// - Exact: nearest sampler only; voxel by voxel with the ray's exact length in each cell,
-///   so the piecewise-constant integral is exact and has no step;
-/// - Linear: tau linear between consecutive samples (trapezoid optical depth per segment).
-enum class Quadrature { Riemann, Max, Exact, Linear };
-enum class ZetaMode { Table, Exact };
-
-/// The CLI's name of a rule: "riemann", "max", "exact", "linear".
-inline const char*
-quadratureName(Quadrature q)
-{
-    switch (q) {
-    case Quadrature::Riemann: return "riemann";
-    case Quadrature::Max: return "max";
-    case Quadrature::Exact: return "exact";
-    case Quadrature::Linear: return "linear";
-    }
-    return "?";
-}
 /// g = L * (1 - zeta): the exact integral of L * tau * exp(-tau s) over a homogeneous step
 /// (Moreland's form). Bounded by L however thick the step.
 /// For an emission coefficient j (radiance per world unit, not per unit extinction) the

@@ -10,7 +10,7 @@
 /// background value, in closed form; the dense path evaluates every sample. Skipping never
 /// moves a sample.
 
-#include "core/span.h"
+#include "integrate/lattice_walk.h"
 #include "integrate/quadrature.h"
 #include "integrate/ray_aovs.h"
 #include "integrate/spectrum.h"
@@ -24,27 +24,6 @@
 #include <utility>
 
 namespace zeta {
-
-/// @brief A ray clipped to the support box, in the grid's index space.
-struct RayLattice {
-    openvdb::Vec3d entry;  ///< index position at t = 0
-    openvdb::Vec3d dir;    ///< index-space image of the unit world direction (voxels per world unit)
-    double length = 0.0;   ///< world length of the ray inside the box
-    double dt = 0.0;       ///< world step
-    double offset = 0.5;   ///< where in each step its sample sits, in [0, 1)
-
-    std::int64_t fullSteps() const { return std::int64_t(std::floor(length / dt)); }
-    openvdb::Vec3d at(double t) const { return entry + dir * t; }
-    /// Time of lattice sample k.
-    double sampleTime(std::int64_t k) const { return (double(k) + offset) * dt; }
-    /// Lattice indices k, clamped to [lo, hi], with t0 <= sampleTime(k) < t1.
-    std::pair<std::int64_t, std::int64_t> samplesIn(const Span& s, std::int64_t lo, std::int64_t hi) const
-    {
-        const auto k0 = std::clamp<std::int64_t>(std::int64_t(std::ceil(s.t0 / dt - offset)), lo, hi);
-        const auto k1 = std::clamp<std::int64_t>(std::int64_t(std::ceil(s.t1 / dt - offset)), k0, hi);
-        return {k0, k1};
-    }
-};
 
 /// @brief The emission-absorption medium: sigma_t = sigmaPerValue * value, constant source Le.
 struct EmissionAbsorption {
@@ -261,22 +240,16 @@ integrateRay(const RayLattice& ray, SpansT&& spans, MediumT& medium, const ZetaT
     BasicRayResult<SpectrumT> r;
     const double dt = ray.dt;
     const MediumSample<SpectrumT> background = medium.background();
-    const std::int64_t K = ray.fullSteps();
-    const double tailLength = ray.length - double(K) * dt;
-    const double tTail = double(K) * dt + ray.offset * tailLength;
-    bool tailInSpan = false;
-    std::int64_t next = 0;  // first lattice index not yet integrated
-
-    while (auto span = spans.next()) {
+    auto onSpan = [&](const Span& span) {
         ++r.spans;
-        r.spanLength += std::min(span->t1, ray.length) - std::max(span->t0, 0.0);
-        tailInSpan = tailInSpan || (span->t0 <= tTail && tTail < span->t1);
-        const auto [k0, k1] = ray.samplesIn(*span, next, K);
-        if (detail::addHomogeneousRun<RuleT, MediumT>(r, k0 - next, background, double(next) * dt, dt, zeta,
-                                                      minTransmittance, aov)) {
-            r.terminated = true;
-            return r;
-        }
+        r.spanLength += std::min(span.t1, ray.length) - std::max(span.t0, 0.0);
+        return false;
+    };
+    auto onGap = [&](std::int64_t first, std::int64_t count) {
+        return detail::addHomogeneousRun<RuleT, MediumT>(r, count, background, double(first) * dt, dt, zeta,
+                                                         minTransmittance, aov);
+    };
+    auto onSamples = [&](std::int64_t k0, std::int64_t k1) {
         for (std::int64_t k = k0; k < k1; ++k) {
             const MediumSample<SpectrumT> m = medium(ray.at(ray.sampleTime(k)));
             const SpectrumT x = m.sigmaT * dt;
@@ -285,18 +258,20 @@ integrateRay(const RayLattice& ray, SpansT&& spans, MediumT& medium, const ZetaT
             detail::addSample<RuleT, MediumT>(r, m, x, omz, z, double(k) * dt, dt, aov);
             if (maxChannel(r.T) < minTransmittance) {
                 r.samples += std::uint64_t(k - k0 + 1);
-                r.terminated = true;
-                return r;
+                return true;
             }
         }
         r.samples += std::uint64_t(k1 - k0);
-        next = k1;
-    }
-    if (detail::addHomogeneousRun<RuleT, MediumT>(r, K - next, background, double(next) * dt, dt, zeta,
-                                                  minTransmittance, aov)) {
+        return false;
+    };
+    const LatticeEnd end = walkLattice(ray, spans, onSpan, onGap, onSamples);
+    if (end.stopped) {
         r.terminated = true;
         return r;
     }
+    const std::int64_t K = end.fullSteps;
+    const double tailLength = end.tailLength, tTail = end.tTail;
+    const bool tailInSpan = end.tailInSpan;
 
     // The last, shorter step: its own exact zeta for its real length.
     if (tailLength > 0.0) {
@@ -312,33 +287,6 @@ integrateRay(const RayLattice& ray, SpansT&& spans, MediumT& medium, const ZetaT
         r.terminated = maxChannel(r.T) < minTransmittance;
     }
     return r;
-}
-
-/// @brief A grey medium with a constant source: sigma_t = sigmaPerValue * density(p).
-template <typename DensityF>
-struct ConstantSourceMedium : SourceTerms<false, true, false> {
-    using Spectrum = double;
-    DensityF density;
-    const EmissionAbsorption& m;
-
-    MediumSample<double> operator()(const openvdb::Vec3d& p)
-    {
-        return MediumSample<double>{m.sigmaPerValue * density(p), openvdb::Vec3d(0.0), m.Le};
-    }
-    MediumSample<double> background() const
-    {
-        return MediumSample<double>{m.sigmaPerValue * m.backgroundValue, openvdb::Vec3d(0.0), m.Le};
-    }
-};
-
-/// @brief integrateRay for the emission-absorption medium @a m over a density callable
-/// (index position -> density).
-template <typename RuleT, typename ZetaT, typename SpansT, typename DensityF>
-RayResult
-marchRay(const RayLattice& ray, SpansT&& spans, DensityF&& density, const ZetaT& zeta, const EmissionAbsorption& m)
-{
-    ConstantSourceMedium<DensityF&> medium{{}, density, m};
-    return integrateRay<RuleT>(ray, spans, medium, zeta, m.minTransmittance);
 }
 
 } // namespace zeta

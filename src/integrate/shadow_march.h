@@ -41,26 +41,24 @@ public:
         t1 = std::min(t1, tMax);
         if (!(t1 > t0)) return 0.0;
         const RayLattice ray{p + dir * t0, dir, t1 - t0, mDt, kShadowOffset};
-        const std::int64_t K = ray.fullSteps();
-        const double tailLength = ray.length - double(K) * mDt;
-        const double tTail = double(K) * mDt + kShadowOffset * tailLength;
         double D = 0.0, gaps = 0.0;  // density integral in spans; lattice steps between them
-        std::int64_t next = 0;
-        bool tailInSpan = false;
         mWalker.start(ray.entry, ray.dir, ray.length);
-        while (auto span = mWalker.next()) {
-            tailInSpan = tailInSpan || (span->t0 <= tTail && tTail < span->t1);
-            const auto [k0, k1] = ray.samplesIn(*span, next, K);
-            gaps += double(k0 - next);
-            for (std::int64_t k = k0; k < k1; ++k) D += mDensity(ray.at(ray.sampleTime(k)));
-            samples += std::uint64_t(k1 - k0);
-            next = k1;
-            if ((D + gaps * mBackground) * mDt > mStopDepth) return std::numeric_limits<double>::infinity();
-        }
-        gaps += double(K - next);
+        const LatticeEnd end = walkLattice(
+            ray, mWalker, [](const Span&) { return false; },
+            [&](std::int64_t, std::int64_t count) {
+                gaps += double(count);
+                return false;
+            },
+            [&](std::int64_t k0, std::int64_t k1) {
+                for (std::int64_t k = k0; k < k1; ++k) D += mDensity(ray.at(ray.sampleTime(k)));
+                samples += std::uint64_t(k1 - k0);
+                return (D + gaps * mBackground) * mDt > mStopDepth;
+            });
+        if (end.stopped) return std::numeric_limits<double>::infinity();
+        const double tailLength = end.tailLength;
         double tail = mBackground;
-        if (tailLength > 0.0 && tailInSpan) {
-            tail = mDensity(ray.at(tTail));
+        if (tailLength > 0.0 && end.tailInSpan) {
+            tail = mDensity(ray.at(end.tTail));
             ++samples;
         }
         return (D + gaps * mBackground) * mDt + tail * tailLength;

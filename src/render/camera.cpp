@@ -1,6 +1,6 @@
-#include "render/camera.h"
+#include "zeta/camera.h"
 
-#include "core/error.h"
+#include "zeta/error.h"
 
 #include <cmath>
 #include <sstream>
@@ -31,7 +31,7 @@ Camera::resolve(const CameraSettings& s, const openvdb::BBoxd& bounds, int width
     Camera c;
     c.mWidth = width;
     c.mHeight = height;
-    c.mFov = s.fovDegrees;
+    c.mFov = s.fovDegrees.value_or(CameraSettings::kDefaultFovDegrees);
     c.mUp = s.up;
     const double aspect = double(width) / double(height);
     const bool hasBounds = bounds.min()[0] <= bounds.max()[0];
@@ -39,7 +39,7 @@ Camera::resolve(const CameraSettings& s, const openvdb::BBoxd& bounds, int width
     const double radius = hasBounds ? std::max(0.5 * (bounds.max() - bounds.min()).length(), 1e-6) : 1.0;
 
     c.mLookat = s.lookat.value_or(centre);
-    const double halfV = std::tan(0.5 * s.fovDegrees * M_PI / 180.0);
+    const double halfV = std::tan(0.5 * c.mFov * M_PI / 180.0);
     if (s.orthoWidth) {
         c.mOrthoWidth = *s.orthoWidth;
         c.mHalfWidth = 0.5 * c.mOrthoWidth;

@@ -12,17 +12,18 @@
 #include "integrate/ray_march.h"
 #include "integrate/scene_medium.h"
 #include "integrate/shadow_march.h"
-#include "render/camera.h"
+#include "render/pixel_loop.h"
 #include "render/render_budget.h"
-#include "render/render_control.h"
-#include "render/image.h"
 #include "render/shadow_cache.h"
-#include "render/render_stats.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
 #include "vdb/span_walker.h"
+#include "zeta/camera.h"
+#include "zeta/control.h"
+#include "zeta/image.h"
+#include "zeta/stats.h"
 
 #include <openvdb/openvdb.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -155,9 +156,97 @@ struct AovLayers {
     explicit AovLayers(const KernelContext& c);
 };
 
-/// Runs the tile loop: every pixel through worker.trace, in parallel.
-RenderStats integrateTiles(const KernelContext& c, const std::function<void(int x0, int y0, int x1, int y1,
-                                                                              RenderStats&)>& tileBody);
+/// @brief The voxel source and span walker of the sparse path (the tree's bricks, the span
+/// topology) or of the dense path (the dense copy, one span a ray).
+template <bool Dense>
+struct VoxelPath {
+    using Voxels = std::conditional_t<Dense, DenseVoxels, BrickVoxels>;
+    using Walker = std::conditional_t<Dense, DenseSpans, SpanWalker>;
+
+    static Voxels voxels(const LeafBricks* bricks, const DenseGrid* dense)
+    {
+        if constexpr (Dense) {
+            return DenseVoxels(*dense);
+        } else {
+            return BrickVoxels(*bricks);
+        }
+    }
+    static Walker walker(const KernelContext& c)
+    {
+        if constexpr (Dense) {
+            return DenseSpans();
+        } else {
+            return SpanWalker(*c.topology);
+        }
+    }
+};
+
+/// The extinction term of a kernel, from the context's per-value sigma (or transfer table).
+template <typename ExtinctionT>
+ExtinctionT
+extinctionOf(const KernelContext& c)
+{
+    ExtinctionT extinction{};
+    if constexpr (std::is_same_v<ExtinctionT, TabulatedExtinction>) {
+        extinction.sigma = c.tfSigma;
+    } else if constexpr (std::is_same_v<typename ExtinctionT::Spectrum, double>) {
+        extinction.sigmaPerValue = c.sigmaPerValue[0];
+    } else {
+        extinction.sigmaPerValue = c.sigmaPerValue;
+    }
+    return extinction;
+}
+
+/// Writes pixel @a pixel's AOVs from what its ray accumulated.
+template <typename AovT, typename ResultT>
+void
+writeAovs(const AovLayers& layers, std::size_t pixel, const openvdb::Vec3d& T, const AovT& aov, const ResultT& r)
+{
+    for (int ch = 0; ch < 3; ++ch) {
+        if (layers.T[ch]) layers.T[ch][pixel] = float(T[ch]);
+        if (layers.emission[ch]) layers.emission[ch][pixel] = float(aov.emission[ch]);
+        if (layers.scatter[ch]) layers.scatter[ch][pixel] = float(aov.scatter[ch]);
+        for (std::size_t l = 0; l < layers.perLight.size() / 3; ++l) {
+            layers.perLight[3 * l + ch][pixel] = float(aov.scatterPerLight[l][ch]);
+        }
+    }
+    if (layers.depth) layers.depth[pixel] = float(aov.halfOpacityDistance);
+    if (layers.depthMean) layers.depthMean[pixel] = float(aov.meanDistance());
+    if (layers.samples) layers.samples[pixel] = float(r.samples);
+}
+
+/// @brief Pixel (i, j) through worker @a w (its medium, span walker and AOVs): the ray's
+/// march, the pixel's RGBA and AOVs, and what it did added to @a s.
+template <typename RuleT, typename Spectrum, bool Aovs, typename WorkerT>
+void
+tracePixel(const KernelContext& c, WorkerT& w, const AovLayers& layers, int i, int j, RenderStats& s)
+{
+    const PixelRay pr = pixelRay(c, i, j);
+    ++s.rays;
+    BasicRayResult<Spectrum> r;
+    if (pr.lattice) {
+        const RayLattice& ray = *pr.lattice;
+        if constexpr (Aovs) w.aov.reset(pr.eyeDistance);
+        w.medium.beginRay(pr.world.dir);
+        if (w.spans && !c.wholeRays) {
+            w.spans->start(ray.entry, ray.dir, ray.length);
+            r = integrateRay<RuleT>(ray, *w.spans, w.medium, c.zeta, c.minTransmittance, w.aov);
+        } else {
+            r = integrateRay<RuleT>(ray, WholeRay(ray.length), w.medium, c.zeta, c.minTransmittance, w.aov);
+        }
+        countRay(s, ray, r);
+        s.cappedRays += pr.capped ? 1 : 0;
+    } else if constexpr (Aovs) {
+        w.aov.reset(0.0);
+    }
+    const openvdb::Vec3d T = toRgb(r.T);
+    const openvdb::Vec3d rgb = r.C + c.I0 * T;
+    float* px = c.image->pixel(i, j);
+    px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]);
+    px[3] = float(meanChannel(r.alpha));
+    if constexpr (Aovs) writeAovs(layers, c.image->indexOf(i, j), T, w.aov, r);
+}
+
 
 } // namespace detail
 
@@ -194,34 +283,14 @@ RenderStats
 Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(const KernelContext& c)
 {
     // The voxel source of this path: the tree's bricks, or the dense copy.
-    using Voxels = std::conditional_t<Dense, DenseVoxels, BrickVoxels>;
-    using Walker = std::conditional_t<Dense, DenseSpans, SpanWalker>;
-    auto voxels = [](const LeafBricks* bricks, const DenseGrid* dense) {
-        if constexpr (Dense) {
-            (void)bricks;
-            return DenseVoxels(*dense);
-        } else {
-            (void)dense;
-            return BrickVoxels(*bricks);
-        }
-    };
-    auto walker = [&]() {
-        if constexpr (Dense) {
-            return DenseSpans();
-        } else {
-            return SpanWalker(*c.topology);
-        }
-    };
+    using Path = detail::VoxelPath<Dense>;
+    using Voxels = typename Path::Voxels;
+    using Walker = typename Path::Walker;
+    auto voxels = [](const LeafBricks* bricks, const DenseGrid* dense) { return Path::voxels(bricks, dense); };
+    auto walker = [&]() { return Path::walker(c); };
 
     // The medium's parts, as this kernel's template arguments chose them.
-    ExtinctionT extinction{};
-    if constexpr (std::is_same_v<ExtinctionT, TabulatedExtinction>) {
-        extinction.sigma = c.tfSigma;
-    } else if constexpr (std::is_same_v<Spectrum, double>) {
-        extinction.sigmaPerValue = c.sigmaPerValue[0];
-    } else {
-        extinction.sigmaPerValue = c.sigmaPerValue;
-    }
+    const ExtinctionT extinction = detail::extinctionOf<ExtinctionT>(c);
     auto emission = [&]() {
         if constexpr (Emission == EmissionKind::Field) {
             return FieldEmission<SamplerT<Voxels>>{SamplerT<Voxels>(voxels(c.fieldBricks, c.denseField)), c.emission};
@@ -275,53 +344,12 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
     const detail::AovLayers layers(c);
     const std::size_t lightCount = c.lights.size();
 
-    RenderStats stats = detail::integrateTiles(c, [&](int x0, int y0, int x1, int y1, RenderStats& s) {
+    RenderStats stats = forEachPixelRow(c.image->window, *c.control, [&](int x0, int j, int x1, RenderStats& s) {
         Worker& w = workers.local();
         if constexpr (Aovs) {
             if (w.aov.scatterPerLight.size() != lightCount) w.aov.scatterPerLight.resize(lightCount);
         }
-        for (int j = y0; j < y1; ++j) {
-            for (int i = x0; i < x1; ++i) {
-                const std::size_t pixel = c.image->indexOf(i, j);
-                const detail::PixelRay pr = detail::pixelRay(c, i, j);
-                float* px = c.image->pixel(i, j);
-                ++s.rays;
-                BasicRayResult<Spectrum> r;
-                if (pr.lattice) {
-                    const RayLattice& ray = *pr.lattice;
-                    if constexpr (Aovs) w.aov.reset(pr.eyeDistance);
-                    w.medium.beginRay(pr.world.dir);
-                    if (w.spans && !c.wholeRays) {
-                        w.spans->start(ray.entry, ray.dir, ray.length);
-                        r = integrateRay<RuleT>(ray, *w.spans, w.medium, c.zeta, c.minTransmittance, w.aov);
-                    } else {
-                        r = integrateRay<RuleT>(ray, WholeRay(ray.length), w.medium, c.zeta, c.minTransmittance,
-                                                w.aov);
-                    }
-                    detail::countRay(s, ray, r);
-                    s.cappedRays += pr.capped ? 1 : 0;
-                } else if constexpr (Aovs) {
-                    w.aov.reset(0.0);
-                }
-                const openvdb::Vec3d T = toRgb(r.T);
-                const openvdb::Vec3d rgb = r.C + c.I0 * T;
-                px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]);
-                px[3] = float(meanChannel(r.alpha));
-                if constexpr (Aovs) {
-                    for (int ch = 0; ch < 3; ++ch) {
-                        if (layers.T[ch]) layers.T[ch][pixel] = float(T[ch]);
-                        if (layers.emission[ch]) layers.emission[ch][pixel] = float(w.aov.emission[ch]);
-                        if (layers.scatter[ch]) layers.scatter[ch][pixel] = float(w.aov.scatter[ch]);
-                        for (std::size_t l = 0; l < layers.perLight.size() / 3; ++l) {
-                            layers.perLight[3 * l + ch][pixel] = float(w.aov.scatterPerLight[l][ch]);
-                        }
-                    }
-                    if (layers.depth) layers.depth[pixel] = float(w.aov.halfOpacityDistance);
-                    if (layers.depthMean) layers.depthMean[pixel] = float(w.aov.meanDistance());
-                    if (layers.samples) layers.samples[pixel] = float(r.samples);
-                }
-            }
-        }
+        for (int i = x0; i < x1; ++i) detail::tracePixel<RuleT, Spectrum, Aovs>(c, w, layers, i, j, s);
     });
     for (const Worker& w : workers) stats.shadowSamples += w.medium.shadowSamples();
     return stats;

@@ -54,28 +54,26 @@ runGreyConstantSource(const KernelContext& c, MarchF&& march)
         Worker prototype{source(), std::nullopt};
         if constexpr (!Dense) prototype.walker.emplace(*c.topology);
         tbb::enumerable_thread_specific<Worker> workers(prototype);
-        return detail::integrateTiles(c, [&](int x0, int y0, int x1, int y1, RenderStats& s) {
+        return forEachPixelRow(c.image->window, *c.control, [&](int x0, int j, int x1, RenderStats& s) {
             Worker& w = workers.local();
-            for (int j = y0; j < y1; ++j) {
-                for (int i = x0; i < x1; ++i) {
-                    const detail::PixelRay pr = detail::pixelRay(c, i, j);
-                    float* px = c.image->pixel(i, j);
-                    ++s.rays;
-                    RayResult r;
-                    if (pr.lattice) {
-                        const RayLattice& ray = *pr.lattice;
-                        if (w.walker) {
-                            w.walker->start(ray.entry, ray.dir, ray.length);
-                            r = march(ray, *w.walker, w.density, m);
-                        } else {
-                            r = march(ray, WholeRay(ray.length), w.density, m);
-                        }
-                        detail::countRay(s, ray, r);
-                        s.cappedRays += pr.capped ? 1 : 0;
+            for (int i = x0; i < x1; ++i) {
+                const detail::PixelRay pr = detail::pixelRay(c, i, j);
+                float* px = c.image->pixel(i, j);
+                ++s.rays;
+                RayResult r;
+                if (pr.lattice) {
+                    const RayLattice& ray = *pr.lattice;
+                    if (w.walker) {
+                        w.walker->start(ray.entry, ray.dir, ray.length);
+                        r = march(ray, *w.walker, w.density, m);
+                    } else {
+                        r = march(ray, WholeRay(ray.length), w.density, m);
                     }
-                    const openvdb::Vec3d rgb = r.C + c.I0 * r.T;
-                    px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]), px[3] = float(r.alpha);
+                    detail::countRay(s, ray, r);
+                    s.cappedRays += pr.capped ? 1 : 0;
                 }
+                const openvdb::Vec3d rgb = r.C + c.I0 * r.T;
+                px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]), px[3] = float(r.alpha);
             }
         });
     };

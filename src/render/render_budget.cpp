@@ -1,11 +1,12 @@
 #include "render/render_budget.h"
 
-#include "core/error.h"
 #include "core/format.h"
+#include "zeta/error.h"
 
 #include <unistd.h>
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace zeta {
@@ -57,6 +58,21 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
         }
     }
     return b;
+}
+
+std::string
+largeRenderNote(const RenderBudget& b, std::uint64_t machineBytes)
+{
+    // A render past any of these takes minutes or most of the machine: say so before it starts.
+    constexpr double kLargeMemoryFraction = 0.25, kLargePixels = 1e8, kLargeSamples = 1e11;
+    const double memory = b.bytes() / double(machineBytes);
+    if (memory <= kLargeMemoryFraction && double(b.pixels) <= kLargePixels && b.samples <= kLargeSamples) return "";
+    std::ostringstream os;
+    os.precision(3);
+    os << "a large render: " << double(b.pixels) / 1e6 << " M pixels, about " << gib(b.bytes()) << " ("
+       << std::fixed << std::setprecision(0) << 100.0 * memory << "% of this machine's memory), up to "
+       << std::scientific << std::setprecision(2) << b.samples << " samples";
+    return os.str();
 }
 
 void

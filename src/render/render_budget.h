@@ -3,20 +3,16 @@
 /// @brief What a render would need, estimated before any work, and the limits it must stay
 /// within: pixels in one image, memory against the machine's, samples against a sensible time.
 
-#include "render/render_settings.h"
 #include "render/volume_scene.h"
+#include "zeta/limits.h"
+#include "zeta/settings.h"
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace zeta {
 
-/// Most pixels one image (or one --crop / --tile part) may hold: 32768^2 (4 GiB of RGBA).
-constexpr std::uint64_t kMaxImagePixels = std::uint64_t(32768) * 32768;
-/// Most samples a render may need by the estimate: about 1000 core-hours at 30 M/s a core.
-constexpr double kMaxRenderSamples = 1e14;
-/// Most samples one primary ray takes; a longer march stops there (RenderStats::cappedRays).
-constexpr std::int64_t kMaxRaySamples = std::int64_t(1) << 24;
 
 /// @brief The estimate: bytes of each large allocation and an upper bound on samples.
 struct RenderBudget {
@@ -35,6 +31,11 @@ RenderBudget estimateBudget(const VolumeScene& scene, const RenderSettings& s, s
 /// @brief Refuse, naming the option and what would fit, a budget over kMaxImagePixels, over
 /// @a machineBytes of memory, or over kMaxRenderSamples. @throw InputError.
 void checkBudget(const RenderBudget& budget, const RenderSettings& s, std::uint64_t machineBytes);
+
+/// @brief The one line said before a large render starts (over a quarter of @a machineBytes,
+/// over 10^8 pixels or over 10^11 samples by the estimate): what it needs, so a long wait is
+/// expected. Empty for a render that is not large.
+std::string largeRenderNote(const RenderBudget& budget, std::uint64_t machineBytes);
 
 /// Physical memory of this machine, bytes.
 std::uint64_t machineMemoryBytes();

@@ -1,9 +1,7 @@
 #include "render/renderer.h"
 
-#include "core/error.h"
 #include "core/format.h"
-#include "render/aov.h"
-#include "render/image_parts.h"
+#include "render/arena.h"
 #include "render/kernels.h"
 #include "render/render_budget.h"
 #include "render/shadow_cache.h"
@@ -11,8 +9,10 @@
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/span_topology.h"
-
-#include <tbb/task_arena.h>
+#include "zeta/error.h"
+#include "zeta/image_parts.h"
+#include "zeta/limits.h"
+#include "zeta/options.h"
 
 #include <chrono>
 #include <cmath>
@@ -24,12 +24,6 @@ namespace zeta {
 
 namespace {
 
-/// Largest image side zeta accepts, in pixels.
-constexpr int kMaxImageSide = 1 << 16;
-/// Largest 1 - zeta table, in intervals.
-constexpr int kMaxTableSize = 1 << 24;
-/// Most worker threads a render asks TBB for.
-constexpr int kMaxThreads = 4096;
 /// Intervals of the tables of emission and transfer functions over the grid's value range:
 /// blackbody colour and piecewise-linear maps are smooth enough that linear interpolation
 /// between 4097 nodes stays within 1e-6 relative of the function (blackbody_test pins it).
@@ -41,12 +35,6 @@ double
 secondsSince(Clock::time_point t0)
 {
     return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-bool
-finite(const openvdb::Vec3d& v)
-{
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
 }
 
 openvdb::Vec3d
@@ -128,7 +116,7 @@ checkRuleFits(const RenderSettings& s, const EffectSet& e)
     if (s.quadrature == Quadrature::Riemann) return;
     const bool greyConstantSource = !e.chromatic && !e.emission && !e.transfer && !e.lights;
     if (!greyConstantSource || !s.aovs.empty()) {
-        throw InputError(std::string("--quadrature ") + quadratureName(s.quadrature) +
+        throw InputError(std::string("--quadrature ") + std::string(nameOf(s.quadrature)) +
                          ": this rule is kept for the accuracy study's grey constant-source model; a scene with "
                          "lights, emission grids, a transfer function, RGB extinction or AOVs renders with riemann");
     }
@@ -136,74 +124,29 @@ checkRuleFits(const RenderSettings& s, const EffectSet& e)
 
 } // namespace
 
-void
-validate(const RenderSettings& s)
-{
-    auto fail = [](const std::string& what) { throw InputError(what); };
-    if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide) {
-        fail("--res " + str(s.width) + "x" + str(s.height) + ": each side must be 1 to " + str(kMaxImageSide));
-    }
-    if (s.crop) checkCrop(*s.crop, s.width, s.height);
-    if (!(s.stepVoxels > 0.0) || !std::isfinite(s.stepVoxels)) fail("--step " + str(s.stepVoxels) + ": must be > 0");
-    if (!(s.shadowStepVoxels > 0.0) || !std::isfinite(s.shadowStepVoxels)) {
-        fail("--shadow-step " + str(s.shadowStepVoxels) + ": must be > 0");
-    }
-    if (!finite(s.background)) fail("--background " + str(s.background) + ": must be finite");
-    if (!(s.minTransmittance >= 0.0 && s.minTransmittance < 1.0)) {
-        fail("--min-transmittance " + str(s.minTransmittance) + ": must be in [0, 1)");
-    }
-    if (s.tableSize < 1 || s.tableSize > kMaxTableSize) {
-        fail("--table-size " + str(s.tableSize) + ": must be 1 to " + str(kMaxTableSize));
-    }
-    if (!(s.offset >= 0.0 && s.offset < 1.0)) fail("--offset " + str(s.offset) + ": must be in [0, 1)");
-    if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
-        fail("--quadrature exact integrates piecewise-constant voxels: it needs --sampler nearest");
-    }
-    if (s.threads < 0 || s.threads > kMaxThreads) {
-        fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
-    }
-    for (const auto& a : s.aovs) {
-        if (!isAovName(a)) {
-            std::string known;
-            for (auto n : kAovNames) known += (known.empty() ? "" : ", ") + std::string(n);
-            fail("--aov " + a + ": unknown layer (known: " + known + ")");
-        }
-    }
-    const CameraSettings& c = s.camera;
-    if (!(c.fovDegrees > 0.0 && c.fovDegrees < 180.0)) fail("--fov " + str(c.fovDegrees) + ": must be in (0, 180)");
-    if (c.orthoWidth && !(*c.orthoWidth > 0.0 && std::isfinite(*c.orthoWidth))) {
-        fail("--ortho " + str(*c.orthoWidth) + ": must be > 0");
-    }
-    if (c.eye && !finite(*c.eye)) fail("--eye " + str(*c.eye) + ": must be finite");
-    if (c.lookat && !finite(*c.lookat)) fail("--lookat " + str(*c.lookat) + ": must be finite");
-    if (!finite(c.up) || !(c.up.length() > 0.0)) fail("--up " + str(c.up) + ": must be a non-zero vector");
-}
 
 namespace {
 
-/// render(), inside the task arena of the settings' thread count.
-RenderResult
-renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderControl& control, int threads)
-{
-    scene.validate();
-    const EffectSet effects = scene.effects();
-    checkRuleFits(s, effects);
+/// The owned side structures a kernel context points into, for the length of the render.
+struct FrameResources {
+    Tables tables;
+    std::unique_ptr<SpanTopology> topology;
+    std::unique_ptr<DenseGrid> denseDensity, denseField;
+    std::unique_ptr<LeafBricks> densityBricks, fieldBricks;
+    std::vector<std::unique_ptr<LazyVoxelCache>> caches;
+};
 
+/// The frame: camera, image with its AOV layers and the lattice, in the density grid's index space.
+void
+frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const RenderSettings& s,
+        const EffectSet& effects, const RenderControl& control)
+{
     const DensityVolume& volume = scene.density;
     const openvdb::math::Transform& transform = volume.grid().transform();
     const openvdb::CoordBBox valueVoxels = scene.valueVoxels();
-    // Refuse what would need more memory or time than sensible before allocating any of it.
-    Image probe;  // 0 pixels: counts the AOV channels only
-    addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);
-    checkBudget(estimateBudget(scene, s, probe.layers.size()), s, machineMemoryBytes());
-    RenderResult result;
     result.camera = Camera::resolve(s.camera, worldBoxOf(valueVoxels, transform), s.width, s.height);
     result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
     addAovLayers(result.image, s, effects.lights ? scene.lights.size() : 0);
-
-    // The frame: camera, lattice and the medium in the density grid's index space.
-    const Medium& m = scene.medium;
-    KernelContext c;
     c.camera = result.camera;
     c.I0 = s.background;
     c.offset = s.offset;
@@ -211,23 +154,30 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     c.seed = s.seed;
     c.map = transform.baseMap().get();
     c.box = valueVoxels.empty() ? openvdb::BBoxd() : supportBox(valueVoxels, s.sampler);
-    c.field = effects.emission ? &scene.field->grid() : nullptr;
-    c.color = effects.tint ? scene.color.get() : nullptr;
     c.sampler = s.sampler;
     c.dt = s.stepVoxels * volume.minVoxelSize();
     c.minTransmittance = s.minTransmittance;
+    c.image = &result.image;
+    c.control = &control;
+    c.aovPerLight = wants(s, "scatter") && effects.lights && scene.lights.size() > 1;
+}
+
+/// The medium's terms: extinction per value, albedo, constants, and the tables of the
+/// transfer function, the emission and 1 - zeta.
+void
+mediumOf(KernelContext& c, Tables& tables, const VolumeScene& scene, const RenderSettings& s, const EffectSet& effects)
+{
+    const Medium& m = scene.medium;
+    const DensityVolume& volume = scene.density;
+    c.field = effects.emission ? &scene.field->grid() : nullptr;
+    c.color = effects.tint ? scene.color.get() : nullptr;
     c.sigmaPerValue = (m.sigmaA + m.sigmaS) * m.densityScale;
     c.backgroundDensity = volume.grid().background();
     c.constant.source = m.source;
     c.albedo = safeRatio(m.sigmaS, m.sigmaA + m.sigmaS);
     c.constant.ambient = c.albedo * scene.ambient;
     c.anisotropy = m.anisotropy;
-    c.image = &result.image;
-    c.control = &control;
-    c.aovPerLight = wants(s, "scatter") && effects.lights && scene.lights.size() > 1;
 
-    const auto tSetup = Clock::now();
-    Tables tables;
     double maxSigma = maxChannel(c.sigmaPerValue);
     const auto [densityLo, densityHi] = valueRange(volume);
     if (effects.transfer) {
@@ -252,109 +202,151 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
         tables.optics = std::make_unique<OpticalTable>(maxSigma * c.dt * maxValue, s.tableSize);
         c.zeta = TableZeta{tables.optics.get()};
     }
+}
 
-    // Lights in index space; directional ones get a shadow cache in cache mode.
-    if (effects.lights) {
-        for (const Light& light : scene.lights) {
-            IndexLight l;
-            l.directional = light.type == Light::Type::Directional;
-            l.radiance = light.color * light.intensity;
-            if (l.directional) {
-                l.toLightWorld = light.direction.unitSafe();
-                l.toLightIndex = c.map->applyInverseJacobian(l.toLightWorld);
-            } else {
-                l.positionIndex = c.map->applyInverseMap(light.position);
-            }
-            c.lights.push_back(l);
+/// The lights in index space, the shadow step and the depth past which a light is blocked.
+void
+lightsOf(KernelContext& c, const VolumeScene& scene, const RenderSettings& s)
+{
+    for (const Light& light : scene.lights) {
+        IndexLight l;
+        l.directional = light.type == Light::Type::Directional;
+        l.radiance = light.color * light.intensity;
+        if (l.directional) {
+            l.toLightWorld = light.direction.unitSafe();
+            l.toLightIndex = c.map->applyInverseJacobian(l.toLightWorld);
+        } else {
+            l.positionIndex = c.map->applyInverseMap(light.position);
         }
-        c.shadowDt = s.shadowStepVoxels * volume.minVoxelSize();
-        // Past this density integral every channel's transmittance is below minTransmittance.
-        double sigmaMin = std::numeric_limits<double>::infinity();
-        for (int ch = 0; ch < 3; ++ch) {
-            if (c.sigmaPerValue[ch] > 0.0) sigmaMin = std::min(sigmaMin, c.sigmaPerValue[ch]);
-        }
-        c.shadowStopDepth = s.minTransmittance > 0.0 ? -std::log(s.minTransmittance) / sigmaMin
-                                                     : std::numeric_limits<double>::infinity();
+        c.lights.push_back(l);
     }
+    c.shadowDt = s.shadowStepVoxels * scene.density.minVoxelSize();
+    // Past this density integral every channel's transmittance is below minTransmittance.
+    double sigmaMin = std::numeric_limits<double>::infinity();
+    for (int ch = 0; ch < 3; ++ch) {
+        if (c.sigmaPerValue[ch] > 0.0) sigmaMin = std::min(sigmaMin, c.sigmaPerValue[ch]);
+    }
+    c.shadowStopDepth = s.minTransmittance > 0.0 ? -std::log(s.minTransmittance) / sigmaMin
+                                                 : std::numeric_limits<double>::infinity();
+}
 
-    // The skip structure, or the dense copies.
-    std::unique_ptr<SpanTopology> topology;
-    std::unique_ptr<DenseGrid> denseDensity, denseField;
-    std::unique_ptr<LeafBricks> densityBricks, fieldBricks;
-    std::vector<std::unique_ptr<LazyVoxelCache>> caches;
-    std::vector<const openvdb::FloatGrid*> spanGrids{&volume.grid()};
+/// The voxel access: the skip structure and the leaf bricks, or the dense copies; and the
+/// shadow caches of directional lights in cache mode. Checks the token between phases: each
+/// takes at most about a second.
+void
+voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const RenderSettings& s,
+         const EffectSet& effects, const RenderControl& control)
+{
+    const openvdb::FloatGrid& density = scene.density.grid();
+    std::vector<const openvdb::FloatGrid*> spanGrids{&density};
     if (c.field) spanGrids.push_back(c.field);
-    const bool needTopology = !s.dense || (effects.lights && s.shadows == ShadowMode::Cache);
-    // Setup phases check the token between them: each takes at most about a second.
+    const bool cached = effects.lights && s.shadows == ShadowMode::Cache;
     control.check();
-    if (needTopology) topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
+    if (!s.dense || cached) r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
     control.check();
     if (s.dense) {
         // The voxels the samplers can read inside the support box, plus their stencil reach.
-        openvdb::CoordBBox box = valueVoxels;
+        openvdb::CoordBBox box = scene.valueVoxels();
         box.expand(filterRadius(s.sampler) + 1);
-        denseDensity = std::make_unique<DenseGrid>(volume.grid(), box);
-        if (c.field) denseField = std::make_unique<DenseGrid>(*c.field, box);
-        c.denseDensity = denseDensity.get();
-        c.denseField = denseField.get();
+        r.denseDensity = std::make_unique<DenseGrid>(density, box);
+        if (c.field) r.denseField = std::make_unique<DenseGrid>(*c.field, box);
+        c.denseDensity = r.denseDensity.get();
+        c.denseField = r.denseField.get();
     } else {
-        c.topology = topology.get();
+        c.topology = r.topology.get();
         // The sparse path's stencils; the dense path (and its shadow caches) read the copies.
-        densityBricks = std::make_unique<LeafBricks>(volume.grid().tree(), &topology->mask().tree());
+        r.densityBricks = std::make_unique<LeafBricks>(density.tree(), &r.topology->mask().tree());
         control.check();
-        if (c.field) fieldBricks = std::make_unique<LeafBricks>(c.field->tree(), &topology->mask().tree());
-        c.densityBricks = densityBricks.get();
-        c.fieldBricks = fieldBricks.get();
+        if (c.field) r.fieldBricks = std::make_unique<LeafBricks>(c.field->tree(), &r.topology->mask().tree());
+        c.densityBricks = r.densityBricks.get();
+        c.fieldBricks = r.fieldBricks.get();
         // Lights meet a non-zero background: the gaps' in-scattering varies, so walk them.
         c.wholeRays = effects.lights && c.backgroundDensity != 0.0;
     }
-    if (effects.lights && s.shadows == ShadowMode::Cache && !topology->empty()) {
-        for (IndexLight& l : c.lights) {
-            if (!l.directional) continue;
-            l.cache = int(caches.size());
-            caches.push_back(makeShadowCache(*topology));
-            c.shadowCaches.push_back(caches.back().get());
-        }
+    if (!cached || r.topology->empty()) return;
+    for (IndexLight& l : c.lights) {
+        if (!l.directional) continue;
+        l.cache = int(r.caches.size());
+        r.caches.push_back(makeShadowCache(*r.topology));
+        c.shadowCaches.push_back(r.caches.back().get());
     }
+}
+
+/// The kernel of the effect set, run over every pixel.
+RenderStats
+runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
+{
+    const bool aovs = !s.aovs.empty();
+    const LightKind shadows = s.shadows == ShadowMode::Cache ? LightKind::Cached : LightKind::Exact;
+    if (effects.transfer) return runTransferFunction(c, aovs);
+    if (effects.lights) {
+        return effects.chromatic ? runSingleScatteringRgb(c, effects, shadows, aovs)
+                                 : runSingleScatteringGrey(c, effects, shadows, aovs);
+    }
+    return runEmissionAbsorption(c, effects, s.quadrature, aovs);
+}
+
+/// The EXR attributes of a zeta-model image: every setting that shaped it.
+std::vector<std::pair<std::string, std::string>>
+metadataOf(const VolumeScene& scene, const RenderSettings& s, const KernelContext& c, const RenderResult& result,
+           const EffectSet& effects)
+{
+    const Medium& m = scene.medium;
+    std::vector<std::pair<std::string, std::string>> md{
+        {"zeta:grid", scene.density.label()},
+        {"zeta:effects", result.stats.effects},
+        {"zeta:sampler", std::string(nameOf(s.sampler))},
+        {"zeta:quadrature", std::string(nameOf(s.quadrature))},
+        {"zeta:offset", s.jitter ? "jittered, seed " + str(s.seed) : str(s.offset)},
+        {"zeta:zeta", std::string(nameOf(s.zeta)) + (s.zeta == ZetaMode::Table ? " " + str(s.tableSize) : "")},
+        {"zeta:step", str(s.stepVoxels) + " voxels = " + str(c.dt) + " world units"},
+        {"zeta:absorption", str(m.sigmaA)},
+        {"zeta:scattering", str(m.sigmaS)},
+        {"zeta:source", str(m.source)},
+        {"zeta:background", str(s.background)},
+        {"zeta:minTransmittance", str(s.minTransmittance)},
+        {"zeta:path", s.dense ? "dense" : "sparse"},
+        {"zeta:camera", result.camera.describe()}};
+    if (effects.lights) {
+        md.emplace_back("zeta:shadows", std::string(nameOf(s.shadows)) + ", step " + str(s.shadowStepVoxels) + " voxels");
+    }
+    return md;
+}
+
+/// render(), inside the task arena of the settings' thread count: the kernel context built
+/// part by part, then the kernel.
+RenderResult
+renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderControl& control, int threads)
+{
+    scene.validate();
+    const EffectSet effects = scene.effects();
+    checkRuleFits(s, effects);
+    // Refuse what would need more memory or time than sensible before allocating any of it.
+    Image probe;  // 0 pixels: counts the AOV channels only
+    addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);
+    const RenderBudget budget = estimateBudget(scene, s, probe.layers.size());
+    checkBudget(budget, s, machineMemoryBytes());
+    control.note(largeRenderNote(budget, machineMemoryBytes()));
+
+    RenderResult result;
+    KernelContext c;
+    FrameResources resources;
+    frameOf(c, result, scene, s, effects, control);
+    const auto tSetup = Clock::now();
+    mediumOf(c, resources.tables, scene, s, effects);
+    if (effects.lights) lightsOf(c, scene, s);
+    voxelsOf(c, resources, scene, s, effects, control);
     const double setupSeconds = secondsSince(tSetup);
     control.check();
 
-    const bool aovs = !s.aovs.empty();
-    const LightKind shadows = s.shadows == ShadowMode::Cache ? LightKind::Cached : LightKind::Exact;
     const auto t0 = Clock::now();
-    if (effects.transfer) {
-        result.stats = runTransferFunction(c, aovs);
-    } else if (effects.lights) {
-        result.stats = effects.chromatic ? runSingleScatteringRgb(c, effects, shadows, aovs)
-                                         : runSingleScatteringGrey(c, effects, shadows, aovs);
-    } else {
-        result.stats = runEmissionAbsorption(c, effects, s.quadrature, aovs);
-    }
+    result.stats = runKernel(c, effects, s);
     result.stats.seconds = secondsSince(t0);
     control.check();  // the kernel skipped its remaining tiles: the image is incomplete
     result.stats.setupSeconds = setupSeconds;
     result.stats.threads = threads;
     result.stats.effects = effects.describe(scene);
-
-    auto& md = result.image.metadata;
-    md = {{"zeta:grid", volume.label()},
-          {"zeta:effects", result.stats.effects},
-          {"zeta:sampler", s.sampler == SamplerKind::Nearest ? "nearest" : "trilinear"},
-          {"zeta:quadrature", quadratureName(s.quadrature)},
-          {"zeta:offset", s.jitter ? "jittered, seed " + str(s.seed) : str(s.offset)},
-          {"zeta:zeta", s.zeta == ZetaMode::Exact ? "exact" : "table " + str(s.tableSize)},
-          {"zeta:step", str(s.stepVoxels) + " voxels = " + str(c.dt) + " world units"},
-          {"zeta:absorption", str(m.sigmaA)},
-          {"zeta:scattering", str(m.sigmaS)},
-          {"zeta:source", str(m.source)},
-          {"zeta:background", str(s.background)},
-          {"zeta:minTransmittance", str(s.minTransmittance)},
-          {"zeta:path", s.dense ? "dense" : "sparse"},
-          {"zeta:camera", result.camera.describe()}};
-    if (effects.lights) {
-        md.emplace_back("zeta:shadows", std::string(s.shadows == ShadowMode::Cache ? "cache" : "exact") + ", step " +
-                                            str(s.shadowStepVoxels) + " voxels");
-    }
+    result.image.metadata = metadataOf(scene, s, c, result, effects);
     return result;
 }
 
@@ -364,13 +356,7 @@ RenderResult
 render(const VolumeScene& scene, const RenderSettings& s, const RenderControl& control)
 {
     validate(s);
-    const int threads = s.threads > 0 ? s.threads : tbb::this_task_arena::max_concurrency();
-    // Why setup inside the arena too: its parallel loops (bricks, mask dilation, dense
-    // copies) would otherwise take every core whatever the settings' thread count says.
-    tbb::task_arena arena(threads);
-    RenderResult result;
-    arena.execute([&] { result = renderInArena(scene, s, control, threads); });
-    return result;
+    return runInArena(s.threads, [&](int threads) { return renderInArena(scene, s, control, threads); });
 }
 
 } // namespace zeta

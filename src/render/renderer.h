@@ -2,12 +2,12 @@
 /// @file renderer.h
 /// @brief Rendering a scene's volume into an image, in parallel over image tiles.
 
-#include "render/camera.h"
-#include "render/image.h"
-#include "render/kernel.h"
-#include "render/render_settings.h"
-#include "render/render_stats.h"
 #include "render/volume_scene.h"
+#include "zeta/camera.h"
+#include "zeta/control.h"
+#include "zeta/image.h"
+#include "zeta/settings.h"
+#include "zeta/stats.h"
 
 namespace zeta {
 

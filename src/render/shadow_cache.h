@@ -49,11 +49,7 @@ public:
     /// D at index point @a p.
     double operator()(const openvdb::Vec3d& p)
     {
-        const openvdb::Coord c = trilinearCell(p);
-        auto depthAt = [this](const openvdb::Coord& ijk) { return voxelDepth(ijk); };
-        float v[8];
-        for (int k = 0; k < 8; ++k) v[k] = mReader.get(c.offsetBy(k & 1, (k >> 1) & 1, (k >> 2) & 1), depthAt, mVoxels);
-        return trilinearBlend(v, p - c.asVec3d());
+        return mReader.blend(p, [this](const openvdb::Coord& ijk) { return voxelDepth(ijk); }, mVoxels, mSamples);
     }
 
     /// Density samples the voxels' shadow marches took.

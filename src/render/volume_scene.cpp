@@ -1,8 +1,8 @@
 #include "render/volume_scene.h"
 
-#include "core/error.h"
 #include "core/format.h"
 #include "vdb/grid_catalog.h"
+#include "zeta/error.h"
 
 #include <cmath>
 #include <sstream>

@@ -2,8 +2,9 @@
 /// @file volume_scene.h
 /// @brief A scene with its grids in memory: what render() integrates.
 
-#include "scene/scene.h"
 #include "vdb/density_volume.h"
+#include "zeta/render_job.h"
+#include "zeta/scene.h"
 
 #include <openvdb/openvdb.h>
 
@@ -23,17 +24,6 @@ struct EffectSet {
     bool tint = false;        ///< a colour grid, with lights, ambient or emission for it to tint
     /// "absorption, emission (temperature 'heat', blackbody), single scattering (1 light), ambient"
     std::string describe(const struct VolumeScene& scene) const;
-};
-
-/// @brief Grids already in memory standing in for a VolumeBinding's file and selectors.
-/// @details All must share the density grid's index space (the same transform); they are
-/// shared, not copied, except where a conversion (double to float, level set to fog,
-/// sanitizing, a binding's transform) needs a copy. The caller's grids are never modified.
-struct VolumeGrids {
-    openvdb::GridBase::Ptr density;      ///< scalar (float or double) grid; required
-    openvdb::GridBase::Ptr emission;     ///< scalar grid: emission, as VolumeBinding::emission
-    openvdb::GridBase::Ptr temperature;  ///< scalar grid: through the medium's blackbody mapping
-    openvdb::GridBase::Ptr color;        ///< vec3 grid: the medium's colour, as VolumeBinding::color
 };
 
 /// @brief The density grid, an optional emission or temperature grid in the same index

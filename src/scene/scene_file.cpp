@@ -1,7 +1,9 @@
-#include "scene/scene_file.h"
+#include "zeta/scene_file.h"
 
-#include "core/error.h"
-#include "render/aov.h"
+#include "scene/json_reader.h"
+#include "zeta/error.h"
+#include "zeta/limits.h"
+#include "zeta/options.h"
 
 #include <nlohmann/json.hpp>
 
@@ -24,236 +26,14 @@ namespace zeta {
 namespace {
 
 using nlohmann::json;
+using namespace scene_json;
 namespace fs = std::filesystem;
-
-/// The renderer's limits (validate() in renderer.cpp), checked here to name the JSON path.
-constexpr long long kMaxImageSide = 1 << 16;
-constexpr long long kMaxTableSize = 1 << 24;
-constexpr long long kMaxThreads = 4096;
-/// Lights a scene may hold: every primary sample loops over all of them.
-constexpr std::size_t kMaxLights = 64;
-/// Longest string value quoted in a message; a longer one is cut and ends in "...".
-constexpr std::size_t kMaxQuoted = 40;
-/// A volume transform is refused as singular when the determinant of its 3x3 part is below
-/// this fraction of the product of its row lengths (1 for a rotation with any scale, 0 for a
-/// singular matrix): its inverse, which takes world rays to index space, would keep few digits.
-constexpr double kMinRelativeDeterminant = 1e-12;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-[[noreturn]] void
-failAt(const std::string& source, const std::string& path, const std::string& problem)
-{
-    throw InputError(source + ": " + (path.empty() ? "" : path + ": ") + problem);
-}
-
-std::string
-memberPath(const std::string& path, std::string_view key)
-{
-    return path.empty() ? std::string(key) : path + "." + std::string(key);
-}
-
-/// "a, b, c"
-template <class Names>
-std::string
-joined(const Names& names)
-{
-    std::string text;
-    for (std::string_view name : names) text.append(text.empty() ? "" : ", ").append(name);
-    return text;
-}
-
-/// How a value shows in a message: scalars as written (long strings cut), containers by kind.
-std::string
-shown(const json& v)
-{
-    if (v.is_array()) return "an array of " + std::to_string(v.size());
-    if (v.is_object()) return "an object";
-    std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
-    if (v.is_string() && text.size() > kMaxQuoted) text = text.substr(0, kMaxQuoted) + "...";
-    return text;
-}
-
-/// A JSON value and where it sits in the scene file, for messages.
-struct Node {
-    const json& value;
-    const std::string& source;  ///< the file name every message starts with
-    std::string path;           ///< e.g. "lights[1].color"; empty for the whole document
-
-    [[noreturn]] void fail(const std::string& problem) const { failAt(source, path, problem); }
-    [[noreturn]] void expected(const std::string& what) const { fail("expected " + what + ", got " + shown(value)); }
-    [[noreturn]] void failMember(std::string_view key, const std::string& problem) const
-    {
-        failAt(source, memberPath(path, key), problem);
-    }
-
-    Node item(std::size_t i) const { return {value[i], source, path + "[" + std::to_string(i) + "]"}; }
-    /// Fails unless this is an array of @a size values (any size when 0).
-    void requireArray(const std::string& what, std::size_t size = 0) const
-    {
-        if (!value.is_array() || (size > 0 && value.size() != size)) expected(what);
-    }
-    /// Fails unless this is an object whose keys are all among @a known.
-    void requireObject(std::initializer_list<std::string_view> known) const
-    {
-        if (!value.is_object()) expected("an object");
-        for (const auto& [key, member] : value.items()) {
-            if (std::find(known.begin(), known.end(), key) == known.end()) {
-                failMember(key, "unknown key (known: " + joined(known) + ")");
-            }
-        }
-    }
-    /// The member @a key of this object, if it holds one.
-    std::optional<Node> get(std::string_view key) const
-    {
-        const auto it = value.find(key);
-        if (it == value.end()) return std::nullopt;
-        return Node{*it, source, memberPath(path, key)};
-    }
-    Node require(std::string_view key) const
-    {
-        const auto member = get(key);
-        if (!member) failMember(key, "required");
-        return *member;
-    }
-};
-
-std::string
-numberText(double v)
-{
-    char buffer[32];  // room for the shortest form of any double (at most 24 characters)
-    return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
-}
-
-/// An interval of allowed values, each end open or closed.
-struct Range {
-    double lo, hi;
-    bool loOpen, hiOpen;
-
-    bool contains(double v) const { return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi); }
-    /// e.g. "(-1, 1)", "[0, inf)"
-    std::string text() const
-    {
-        return (loOpen ? "(" : "[") + numberText(lo) + ", " + numberText(hi) + (hiOpen ? ")" : "]");
-    }
-};
-constexpr Range kAnyNumber{-kInf, kInf, true, true};
-constexpr Range kNonNegative{0.0, kInf, false, true};
-constexpr Range kPositive{0.0, kInf, true, true};
-constexpr Range kFraction{0.0, 1.0, false, true};
-constexpr Range kAnisotropy{-1.0, 1.0, true, true};
-constexpr Range kFieldOfView{0.0, 180.0, true, true};
-
-double
-readNumber(const Node& n, const Range& range = kAnyNumber)
-{
-    if (!n.value.is_number()) n.expected("a number");
-    const double v = n.value.get<double>();
-    if (!std::isfinite(v)) n.fail("expected a finite number");
-    if (!range.contains(v)) n.fail(shown(n.value) + " is out of range " + range.text());
-    return v;
-}
-
-long long
-readInteger(const Node& n, long long lo, long long hi)
-{
-    if (!n.value.is_number_integer()) n.expected("an integer");
-    // Unsigned values past long long's range are past every upper bound here.
-    const bool huge = n.value.is_number_unsigned() &&
-                      n.value.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<long long>::max());
-    const long long v = huge ? std::numeric_limits<long long>::max() : n.value.get<long long>();
-    if (v < lo || v > hi) {
-        n.fail(shown(n.value) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    return v;
-}
-
-std::uint64_t
-readSeed(const Node& n)
-{
-    // A document built in C++ holds small non-negative integers as signed ones.
-    const bool ok = n.value.is_number_unsigned() || (n.value.is_number_integer() && n.value.get<long long>() >= 0);
-    if (!ok) n.expected("a non-negative integer");
-    return n.value.get<std::uint64_t>();
-}
-
-bool
-readBool(const Node& n)
-{
-    if (!n.value.is_boolean()) n.expected("true or false");
-    return n.value.get<bool>();
-}
-
-std::string
-readString(const Node& n)
-{
-    if (!n.value.is_string() || n.value.get_ref<const std::string&>().empty()) n.expected("a non-empty string");
-    return n.value.get<std::string>();
-}
-
-/// The value of the choice whose name the string @a n holds.
-template <class E>
-E
-readChoice(const Node& n, std::initializer_list<std::pair<std::string_view, E>> choices)
-{
-    std::vector<std::string> names;
-    for (const auto& [name, value] : choices) {
-        if (n.value.is_string() && n.value.get_ref<const std::string&>() == name) return value;
-        names.push_back(std::string("\"").append(name).append("\""));
-    }
-    n.expected("one of " + joined(names));
-}
-
-openvdb::Vec3d
-readVec3(const Node& n, const Range& range = kAnyNumber)
-{
-    n.requireArray("3 numbers", 3);
-    return openvdb::Vec3d(readNumber(n.item(0), range), readNumber(n.item(1), range), readNumber(n.item(2), range));
-}
-
-/// A direction or up vector: one that can be normalized.
-openvdb::Vec3d
-readDirection(const Node& n)
-{
-    const openvdb::Vec3d v = readVec3(n);
-    if (!(v.length() > 0.0)) n.fail("expected a non-zero vector, got " + n.value.dump());
-    return v;
-}
-
-/// [r, g, b] or one number meaning grey; every component >= 0.
-openvdb::Vec3d
-readColor(const Node& n)
-{
-    if (n.value.is_number()) return openvdb::Vec3d(readNumber(n, kNonNegative));
-    if (!n.value.is_array()) n.expected("a number or 3 numbers");
-    return readVec3(n, kNonNegative);
-}
 
 /// @a text as a path; a relative one is taken from @a baseDir.
 std::string
 resolve(const fs::path& baseDir, const std::string& text)
 {
     return (baseDir / text).string();
-}
-
-/// 4 rows of 4 numbers, row-major, in OpenVDB's row-vector convention.
-openvdb::Mat4d
-readTransform(const Node& n)
-{
-    n.requireArray("4 rows of 4 numbers", 4);
-    openvdb::Mat4d m;
-    for (int r = 0; r < 4; ++r) {
-        const Node row = n.item(r);
-        row.requireArray("4 numbers", 4);
-        for (int c = 0; c < 4; ++c) m(r, c) = readNumber(row.item(c));
-    }
-    // Row vectors times the matrix: an affine map has (0, 0, 0, 1) as its last column.
-    if (m(0, 3) != 0.0 || m(1, 3) != 0.0 || m(2, 3) != 0.0 || m(3, 3) != 1.0) {
-        n.fail("not affine: the last column must be 0, 0, 0, 1 (the translation goes in the last row)");
-    }
-    const openvdb::Mat3d linear = m.getMat3();
-    const double rowLengths = linear.row(0).length() * linear.row(1).length() * linear.row(2).length();
-    if (!(std::abs(linear.det()) > kMinRelativeDeterminant * rowLengths)) n.fail("not invertible");
-    return m;
 }
 
 VolumeBinding
@@ -368,8 +148,7 @@ parseLight(const Node& n)
     if (!n.value.is_object()) n.expected("an object");
     Light light;
     if (const auto f = n.get("type")) {
-        light.type = readChoice<Light::Type>(*f, {{"directional", Light::Type::Directional},
-                                                  {"point", Light::Type::Point}});
+        light.type = readChoice<Light::Type>(*f);
     }
     if (light.type == Light::Type::Point) {
         n.requireObject({"type", "position", "color", "intensity"});
@@ -420,16 +199,10 @@ parseRender(const Node& n, RenderSettings& s)
         s.height = int(readInteger(f->item(1), 1, kMaxImageSide));
     }
     if (const auto f = n.get("sampler")) {
-        s.sampler = readChoice<SamplerKind>(*f, {{"trilinear", SamplerKind::Trilinear},
-                                                 {"nearest", SamplerKind::Nearest}});
+        s.sampler = readChoice<SamplerKind>(*f);
     }
-    if (const auto f = n.get("quadrature")) {
-        s.quadrature = readChoice<Quadrature>(*f, {{"riemann", Quadrature::Riemann}, {"max", Quadrature::Max},
-                                                   {"linear", Quadrature::Linear}, {"exact", Quadrature::Exact}});
-    }
-    if (const auto f = n.get("zeta")) {
-        s.zeta = readChoice<ZetaMode>(*f, {{"table", ZetaMode::Table}, {"exact", ZetaMode::Exact}});
-    }
+    if (const auto f = n.get("quadrature")) s.quadrature = readChoice<Quadrature>(*f);
+    if (const auto f = n.get("zeta")) s.zeta = readChoice<ZetaMode>(*f);
     if (const auto f = n.get("table_size")) s.tableSize = int(readInteger(*f, 1, kMaxTableSize));
     if (const auto f = n.get("step")) s.stepVoxels = readNumber(*f, kPositive);
     if (const auto f = n.get("offset")) s.offset = readNumber(*f, kFraction);
@@ -437,9 +210,7 @@ parseRender(const Node& n, RenderSettings& s)
     if (const auto f = n.get("seed")) s.seed = readSeed(*f);
     if (const auto f = n.get("min_transmittance")) s.minTransmittance = readNumber(*f, kFraction);
     if (const auto f = n.get("background")) s.background = readColor(*f);
-    if (const auto f = n.get("shadows")) {
-        s.shadows = readChoice<ShadowMode>(*f, {{"exact", ShadowMode::Exact}, {"cache", ShadowMode::Cache}});
-    }
+    if (const auto f = n.get("shadows")) s.shadows = readChoice<ShadowMode>(*f);
     if (const auto f = n.get("shadow_step")) s.shadowStepVoxels = readNumber(*f, kPositive);
     if (const auto f = n.get("dense")) s.dense = readBool(*f);
     if (const auto f = n.get("threads")) s.threads = int(readInteger(*f, 0, kMaxThreads));
@@ -487,76 +258,6 @@ parseOutputs(const Node& n, const fs::path& baseDir)
         outputs.push_back(std::move(out));
     }
     return outputs;
-}
-
-/// Names the JSON path of a repeated key while the document is parsed (nlohmann would keep
-/// the last value of a repeated key without a word).
-class DuplicateKeyCheck {
-public:
-    explicit DuplicateKeyCheck(const std::string& source) : mSource(source) {}
-
-    bool operator()(int /*depth*/, json::parse_event_t event, json& parsed)
-    {
-        using Event = json::parse_event_t;
-        if (event == Event::object_start || event == Event::array_start) {
-            mLevels.push_back({event == Event::array_start});
-        } else if (event == Event::key) {
-            Level& level = mLevels.back();
-            level.key = parsed.get<std::string>();
-            if (!level.keys.insert(level.key).second) failAt(mSource, path(), "duplicate key");
-        } else {
-            // A value or a whole object or array is done: the array holding it moves on.
-            if (event != Event::value) mLevels.pop_back();
-            if (!mLevels.empty() && mLevels.back().array) ++mLevels.back().index;
-        }
-        return true;
-    }
-
-private:
-    /// An open object (its keys so far, the current one last) or array (the current index).
-    struct Level {
-        bool array;
-        std::size_t index = 0;
-        std::string key{};
-        std::set<std::string> keys{};
-    };
-
-    std::string path() const
-    {
-        std::string p;
-        for (const Level& level : mLevels) {
-            p = level.array ? p + "[" + std::to_string(level.index) + "]" : memberPath(p, level.key);
-        }
-        return p;
-    }
-
-    std::string mSource;
-    std::vector<Level> mLevels;
-};
-
-json
-parseJson(const std::string& text, const std::string& source)
-{
-    try {
-        return json::parse(text, DuplicateKeyCheck(source));
-    } catch (const json::parse_error& e) {
-        // e.byte counts the characters read, the offending one last.
-        const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-        const std::string_view before(text.data(), at);
-        const std::size_t line = 1 + std::count(before.begin(), before.end(), '\n');
-        const std::size_t lastNewline = before.rfind('\n');
-        const std::size_t column = lastNewline == std::string_view::npos ? at + 1 : at - lastNewline;
-        // What nlohmann says after "[json.exception.parse_error.101] parse error at line L, column C: ".
-        const std::string what = e.what();
-        const std::size_t colon = what.find(": ", what.find("column "));
-        throw InputError(source + ": line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
-                         (colon == std::string::npos ? what : what.substr(colon + 2)));
-    } catch (const json::exception& e) {
-        // Others (a number too large for a double) carry no position; drop the "[json.exception...] " tag.
-        const std::string what = e.what();
-        const std::size_t tagEnd = what.find("] ");
-        throw InputError(source + ": " + (tagEnd == std::string::npos ? what : what.substr(tagEnd + 2)));
-    }
 }
 
 } // namespace

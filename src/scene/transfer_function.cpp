@@ -1,6 +1,6 @@
-#include "scene/transfer_function.h"
+#include "zeta/transfer_function.h"
 
-#include "core/error.h"
+#include "zeta/error.h"
 
 #include <nlohmann/json.hpp>
 

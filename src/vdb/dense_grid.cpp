@@ -1,7 +1,7 @@
 #include "vdb/dense_grid.h"
 
-#include "core/error.h"
 #include "core/parallel_for.h"
+#include "zeta/error.h"
 
 #include <tbb/blocked_range.h>
 

@@ -1,7 +1,7 @@
 #include "vdb/density_volume.h"
 
-#include "core/error.h"
 #include "vdb/grid_catalog.h"
+#include "zeta/error.h"
 
 #include <openvdb/tools/LevelSetUtil.h>
 
@@ -52,6 +52,8 @@ DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, B
         // Why a deep copy: the caller's in-memory grid must not change under it.
         volume.mGrid = volume.mGrid->deepCopy();
         openvdb::tools::sdfToFogVolume(*volume.mGrid);
+    } else {
+        volume.mNotLevelSet = levelSetToFog;
     }
     volume.prepare(policy);
     return volume;
@@ -124,6 +126,19 @@ DensityVolume::minVoxelSize() const
 {
     const openvdb::Vec3d s = mGrid->voxelSize();
     return std::min({s[0], s[1], s[2]});
+}
+
+void
+noteLoading(const DensityVolume& volume, std::vector<std::string>& warnings, const char* verb)
+{
+    if (volume.notLevelSet()) {
+        warnings.push_back(volume.label() + ": --from-level-set: the grid is not a level set (class " +
+                           openvdb::GridBase::gridClassToString(volume.grid().getGridClass()) + "); " + verb +
+                           " as it is");
+    }
+    if (volume.badVoxels().total() > 0 || volume.badVoxels().badBackground) {
+        warnings.push_back(volume.label() + ": " + volume.badVoxels().describe() + " " + verb + " as 0 (--sanitize)");
+    }
 }
 
 } // namespace zeta

@@ -7,6 +7,7 @@
 #include <openvdb/openvdb.h>
 
 #include <string>
+#include <vector>
 
 namespace zeta {
 
@@ -61,6 +62,9 @@ public:
     double minVoxelSize() const;
     /// What validation found (and, with the sanitize policy, replaced by zero).
     const BadVoxelReport& badVoxels() const { return mBadVoxels; }
+    /// Whether a level-set conversion was asked for a grid that is not a level set (and so
+    /// left as it is).
+    bool notLevelSet() const { return mNotLevelSet; }
 
 private:
     DensityVolume() = default;
@@ -71,6 +75,12 @@ private:
     openvdb::CoordBBox mValueVoxels;
     float mMinValue = 0.0f, mMaxValue = 0.0f;
     BadVoxelReport mBadVoxels;
+    bool mNotLevelSet = false;
 };
+
+/// @brief Adds to @a warnings what loading @a volume did that its options did not say: the
+/// voxels --sanitize replaced ("file.vdb:density: 3 NaN voxels, e.g. at [1,2,3] rendered as 0
+/// (--sanitize)"), a --from-level-set that found no level set; @a verb says what became of them.
+void noteLoading(const DensityVolume& volume, std::vector<std::string>& warnings, const char* verb = "rendered");
 
 } // namespace zeta

@@ -1,7 +1,7 @@
 #include "vdb/grid_catalog.h"
 
-#include "core/error.h"
 #include "vdb/sandboxed_read.h"
+#include "zeta/error.h"
 
 #include <openvdb/io/Stream.h>
 

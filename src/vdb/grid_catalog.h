@@ -2,6 +2,8 @@
 /// @file grid_catalog.h
 /// @brief Reading a .vdb file: which grids it holds and reading one of them.
 
+#include "zeta/vdb_file.h"
+
 #include <openvdb/openvdb.h>
 
 #include <string>
@@ -20,14 +22,6 @@ struct CatalogEntry {
     std::string type;      ///< OpenVDB value type name, e.g. "float", "vec3s"
     bool scalar = false;   ///< float or double: renderable as density
 };
-
-/// @brief Whether every GridCatalog first reads its file in a child of a reader process
-/// (SandboxedReader), so a file that crashes OpenVDB's reader (a damaged chunk size overruns
-/// its buffer in OpenVDB 10) or makes it allocate a damaged length is refused, in the time the
-/// child takes, instead of taking the process down. Costs a second read of a sound file.
-/// Turning it on forks the reader process: do it while the process has one thread and before
-/// anything has used TBB (the CLI does it at startup; see SandboxedReader). Off by default.
-void setSandboxedReads(bool on);
 
 /// @brief The grids of one .vdb file, in file order, read whole when the catalog is made.
 /// @throw InputError if the file is missing, is not a VDB file, or is damaged.

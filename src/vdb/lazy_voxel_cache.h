@@ -3,6 +3,9 @@
 /// @brief A float per voxel of a topology, computed the first time a thread asks for it and
 /// kept: a memo that threads fill together.
 
+#include "core/convention.h"
+#include "vdb/samplers.h"
+
 #include <openvdb/openvdb.h>
 
 #include <atomic>
@@ -40,20 +43,41 @@ public:
     public:
         explicit Reader(LazyVoxelCache& cache) : mCache(&cache), mIndex(cache.mIndex) {}
 
-        /// The value of voxel @a ijk: stored, or compute(ijk) stored now. @a computed counts
-        /// the voxels this call computed.
+        /// @brief The value of voxel @a ijk: stored, or compute(ijk) stored now.
+        /// @details compute adds the work it does to @a work (samples); @a computed counts
+        /// the voxels this reader stored. Why a compare-exchange: when two threads compute
+        /// the same voxel at once only the one that stores it keeps its work in the count,
+        /// so the counts, like the values, do not depend on the schedule.
         template <typename ComputeF>
-        float get(const openvdb::Coord& ijk, ComputeF&& compute, std::uint64_t& computed)
+        float get(const openvdb::Coord& ijk, ComputeF&& compute, std::uint64_t& computed, std::uint64_t& work)
         {
             std::atomic<float>* slot = slotOf(ijk);
             if (slot) {
                 const float v = slot->load(std::memory_order_relaxed);
                 if (v != kUnset) return v;
             }
+            const std::uint64_t workBefore = work;
             const float v = compute(ijk);
+            if (slot) {
+                float unset = kUnset;
+                if (!slot->compare_exchange_strong(unset, v, std::memory_order_relaxed)) {
+                    work = workBefore;
+                    return v;
+                }
+            }
             ++computed;
-            if (slot) slot->store(v, std::memory_order_relaxed);
             return v;
+        }
+
+        /// @brief The trilinear blend at index point @a p of the eight voxels around it, each
+        /// as get() gives it: the one lookup both shadow caches make.
+        template <typename ComputeF>
+        double blend(const openvdb::Vec3d& p, ComputeF&& compute, std::uint64_t& computed, std::uint64_t& work)
+        {
+            const openvdb::Coord c = trilinearCell(p);
+            float v[8];
+            for (int k = 0; k < 8; ++k) v[k] = get(c.offsetBy(k & 1, (k >> 1) & 1, (k >> 2) & 1), compute, computed, work);
+            return trilinearBlend(v, p - c.asVec3d());
         }
 
     private:

@@ -92,15 +92,4 @@ private:
     openvdb::tree::ValueAccessor<const openvdb::Vec3STree> mAccessor;
 };
 
-/// @brief Voxel source reading the sparse tree through a (per-thread) value accessor.
-class TreeVoxels {
-public:
-    explicit TreeVoxels(const openvdb::FloatTree& tree) : mAccessor(tree) {}
-    float value(const openvdb::Coord& ijk) { return mAccessor.getValue(ijk); }
-    void stencil(const openvdb::Coord& c, float v[8]) { cornerValues(*this, c, v); }
-
-private:
-    openvdb::tree::ValueAccessor<const openvdb::FloatTree> mAccessor;
-};
-
 } // namespace zeta

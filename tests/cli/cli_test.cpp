@@ -2,11 +2,11 @@
 /// @brief The real `zeta` executable run as a user would: every bad input must end in
 /// exit code 2, one line on stderr that names the problem, and no file written.
 
-#include "render/image_difference.h"
-#include "render/image_io.h"
-#include "study/accuracy_study.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
+#include "zeta/accuracy_study.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <openvdb/openvdb.h>
 

@@ -3,10 +3,10 @@
 /// renders (interior as active tiles, full precision, the same image), and bad input is refused
 /// in one line with nothing written.
 
-#include "render/image_difference.h"
-#include "render/image_io.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetSphere.h>

@@ -4,9 +4,9 @@
 /// copy renders to a valid image or is refused with exit 2 and one line; never a signal,
 /// never more than 10 s, never a file left behind on refusal.
 
-#include "render/image_io.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
+#include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
 

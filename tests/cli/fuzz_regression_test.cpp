@@ -4,9 +4,9 @@
 /// line, within the corruption corpus's bound of 10 s. (ctest's FuzzReplay.* replays the same
 /// files through the fuzz harnesses themselves.)
 
-#include "render/image_io.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
+#include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 /// that `zeta merge` stitches bit-identically; the GNU parallel recipe and the Slurm array
 /// script (its tasks run here as Slurm would run them) give the full renders' pixels.
 
-#include "render/image_io.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
 #include "zeta/frame_sequence.h"
+#include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 /// in one line naming the file and the JSON path with nothing written, AOV layers land in the
 /// EXR, and the vdb_render model reproduces /usr/bin/vdb_render.
 
-#include "render/image_difference.h"
-#include "render/image_io.h"
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <nlohmann/json.hpp>
 

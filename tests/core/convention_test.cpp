@@ -3,6 +3,7 @@
 
 #include "core/convention.h"
 #include "support/test_volumes.h"
+#include "support/tree_voxels.h"
 #include "support/ulp.h"
 #include "vdb/dense_grid.h"
 #include "vdb/samplers.h"

@@ -2,8 +2,8 @@
 /// only inside the sphere, holds exactly the point function fractalCloudValue everywhere (so
 /// skipping empty blocks and leaves never drops a voxel), and bad settings name their option.
 
-#include "core/error.h"
-#include "generate/fractal_cloud.h"
+#include "zeta/error.h"
+#include "zeta/fractal_cloud.h"
 
 #include <openvdb/openvdb.h>
 

@@ -14,10 +14,17 @@ function(run what)
 endfunction()
 
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f include/zeta/zeta/zeta.h include/zeta/zeta/version.h include/zeta/render/renderer.h bin/zeta
+foreach(f include/zeta/zeta.h include/zeta/version.h include/zeta/render_job.h bin/zeta
           lib/cmake/zeta/zetaConfig.cmake lib/cmake/zeta/zetaTargets.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+# The public API only: include/zeta/*.h, no folder below it and nothing beside it.
+file(GLOB_RECURSE installed_headers RELATIVE ${prefix}/include ${prefix}/include/*)
+foreach(h ${installed_headers})
+  if(NOT h MATCHES "^zeta/[a-z_]+\\.h$")
+    message(FATAL_ERROR "installed beside the public API: include/${h}")
   endif()
 endforeach()
 run("configure the consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/cpp_pipeline -B ${WORK_DIR}/consumer

@@ -5,6 +5,7 @@
 #include "integrate/cell_march.h"
 #include "integrate/linear_march.h"
 #include "integrate/ray_march.h"
+#include "support/march_ray.h"
 
 #include <gtest/gtest.h>
 

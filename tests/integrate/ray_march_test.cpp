@@ -2,6 +2,7 @@
 /// termination, tiny optical depths, the tail step, and which samples span sources take.
 
 #include "integrate/ray_march.h"
+#include "support/march_ray.h"
 
 #include <gtest/gtest.h>
 

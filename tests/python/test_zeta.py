@@ -154,6 +154,39 @@ def test_bad_input_raises_errors_naming_it():
     assert issubclass(zeta.InputError, ValueError)
 
 
+def test_a_setting_of_the_wrong_type_raises_input_error_naming_it_and_its_type():
+    grid = cube_grid()
+    with pytest.raises(zeta.InputError, match=r"res: expected a pair of integers \(width, height\), got '64x48'"):
+        zeta.render(grid, res="64x48")
+    with pytest.raises(zeta.InputError, match="step: expected a number, got 'fast'"):
+        zeta.render(grid, step="fast")
+    with pytest.raises(zeta.InputError, match="jitter: expected True or False"):
+        zeta.render(grid, jitter="yes")
+    with pytest.raises(zeta.InputError, match="background: expected 3 numbers"):
+        zeta.render(grid, background="black")
+
+
+def test_a_choice_is_read_from_the_one_option_table():
+    grid = cube_grid()
+    with pytest.raises(zeta.InputError, match="sampler: cubic is not one of trilinear or nearest"):
+        zeta.render(grid, sampler="cubic")
+    with pytest.raises(zeta.InputError, match="quadrature: simpson is not one of riemann, max, linear or exact"):
+        zeta.render(grid, quadrature="simpson")
+    zeta.render(grid, res=(8, 6), quadrature="linear", zeta="exact")
+
+
+def test_fov_with_ortho_is_refused_as_on_the_command_line():
+    with pytest.raises(zeta.InputError, match="--fov and --ortho"):
+        zeta.render(cube_grid(), res=(8, 6), fov=30.0, ortho=10.0)
+
+
+def test_an_empty_image_says_why():
+    empty = vdb.FloatGrid(0.0)
+    empty.name = "density"
+    result = zeta.render(empty, res=(8, 6))
+    assert any("no active voxels" in w for w in result["stats"]["warnings"]), result["stats"]["warnings"]
+
+
 @pytest.mark.skipif(not os.path.exists(SMOKE), reason="needs ../shared/assets/real/smoke1.vdb")
 def test_a_real_file_by_path():
     result = zeta.render(SMOKE, res=(32, 24))

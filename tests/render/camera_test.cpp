@@ -1,8 +1,8 @@
 /// Camera::resolve: pixel centres, row 0 at the top, the vertical field of view, parallel
 /// orthographic rays, automatic framing and the setups it refuses.
 
-#include "core/error.h"
-#include "render/camera.h"
+#include "zeta/camera.h"
+#include "zeta/error.h"
 
 #include <gtest/gtest.h>
 

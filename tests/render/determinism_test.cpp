@@ -1,8 +1,8 @@
 /// Renders are bit-identical for any thread count: each pixel is integrated on its own.
 
-#include "render/image_difference.h"
-#include "render/image_io.h"
 #include "support/test_volumes.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

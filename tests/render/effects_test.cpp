@@ -2,10 +2,10 @@
 /// kernel specialized for exactly the effects present (proven by the sample counts), and
 /// the AOV layers consistent with the image.
 
-#include "core/error.h"
 #include "render/renderer.h"
 #include "scene/blackbody.h"
 #include "support/test_volumes.h"
+#include "zeta/error.h"
 
 #include <gtest/gtest.h>
 

@@ -9,12 +9,14 @@
 #include "core/ray_box.h"
 #include "integrate/optical_table.h"
 #include "integrate/ray_march.h"
-#include "render/image_difference.h"
+#include "support/march_ray.h"
 #include "support/render_helpers.h"
 #include "support/test_volumes.h"
+#include "support/tree_voxels.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
 #include "vdb/span_walker.h"
+#include "zeta/image_difference.h"
 
 #include <gtest/gtest.h>
 
@@ -645,8 +647,9 @@ TEST(HardCases, CameraInsideTheVolumeSeesBeerLambertToTheExit)
     base.sampler = SamplerKind::Nearest;
     base.camera.eye = Vec3d(10.3, 12.7, 15.1);
     base.camera.lookat = Vec3d(25.0, 3.0, 28.0);
-    base.camera.fovDegrees = 100.0;
     for (const bool ortho : {false, true}) {
+        // An orthographic camera takes no field of view (zeta refuses the pair).
+        base.camera.fovDegrees = ortho ? std::nullopt : std::optional<double>(100.0);
         base.camera.orthoWidth = ortho ? std::optional<double>(6.0) : std::nullopt;
         for (const double step : {0.5, 0.7}) {
             base.stepVoxels = step;

@@ -1,8 +1,8 @@
 /// Sparse and dense paths integrate the same samples: images agree to 1e-6 per channel.
 
-#include "render/image_difference.h"
-#include "render/image_io.h"
 #include "support/test_volumes.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
 

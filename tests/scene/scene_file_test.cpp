@@ -2,9 +2,9 @@
 /// structs' defaults, a number means grey, relative paths resolve against the scene file's
 /// folder, and every bad document is refused with one line naming the file and JSON path.
 
-#include "core/error.h"
-#include "scene/scene_file.h"
 #include "support/test_volumes.h"
+#include "zeta/error.h"
+#include "zeta/scene_file.h"
 
 #include <nlohmann/json.hpp>
 

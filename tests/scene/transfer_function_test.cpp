@@ -1,9 +1,9 @@
 /// TransferFunction: interpolation, validation, and reading ParaView colour-map files.
 
-#include "scene/transfer_function.h"
+#include "zeta/transfer_function.h"
 
-#include "core/error.h"
 #include "support/test_volumes.h"
+#include "zeta/error.h"
 
 #include <gtest/gtest.h>
 

@@ -106,7 +106,10 @@ runZeta(const std::vector<std::string>& args, Seconds timeout)
 std::string
 smokePath()
 {
-    return std::string(ZETA_SHARED_ASSETS) + "/smoke1.vdb";
+    // Appended, not added: GCC 12 warns falsely (-Wstringop-overread) on literal + literal.
+    std::string path(ZETA_SHARED_ASSETS);
+    path += "/smoke1.vdb";
+    return path;
 }
 
 std::vector<char>

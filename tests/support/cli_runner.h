@@ -3,7 +3,7 @@
 /// @brief Running the real `zeta` executable (ZETA_EXE) or another program as a user would,
 /// and the checks and file helpers the CLI tests share.
 
-#include "render/image.h"
+#include "zeta/image.h"
 
 #include <array>
 #include <chrono>
@@ -49,7 +49,7 @@ void writeBytes(const std::string& path, const std::vector<char>& bytes);
 /// Names of the entries of @a folder (files, folders, hidden ones too), sorted.
 std::vector<std::string> listFolder(const std::string& folder);
 
-/// An atomic writer's temporary file (see src/render/atomic_file.cpp).
+/// An atomic writer's temporary file (see src/image/atomic_file.cpp).
 bool isTempFile(const std::string& name);
 
 /// Temporary files left in @a folder (an atomic write must never leave one).

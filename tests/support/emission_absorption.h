@@ -6,10 +6,10 @@
 /// These overloads are found by argument-dependent lookup on EaSettings, so a test calls
 /// render(volume, settings) as a user of VolumeScene::emissionAbsorption would.
 
-#include "render/error_estimate.h"
-#include "render/reference.h"
+#include "accuracy/accuracy_study.h"
+#include "accuracy/error_estimate.h"
+#include "accuracy/reference.h"
 #include "render/renderer.h"
-#include "study/accuracy_study.h"
 
 namespace zeta::test {
 

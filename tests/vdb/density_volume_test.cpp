@@ -1,11 +1,11 @@
 /// DensityVolume and GridCatalog: what a grid becomes on its way in (float, validated, value
 /// box and range), what is refused with which message, and how --grid selectors resolve.
 
-#include "core/error.h"
-#include "render/image_difference.h"
-#include "render/image_io.h"
 #include "support/test_volumes.h"
 #include "vdb/grid_catalog.h"
+#include "zeta/error.h"
+#include "zeta/image_difference.h"
+#include "zeta/image_io.h"
 
 #include <openvdb/tools/LevelSetSphere.h>
 

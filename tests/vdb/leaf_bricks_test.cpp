@@ -3,6 +3,7 @@
 /// in the background, far from the origin), and the cache computes each voxel once.
 
 #include "support/test_volumes.h"
+#include "support/tree_voxels.h"
 #include "vdb/lazy_voxel_cache.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/samplers.h"
@@ -157,7 +158,7 @@ TEST(LazyVoxelCache, ComputesEachVoxelOnceAndKeepsIt)
     LazyVoxelCache cache(topology);
     EXPECT_EQ(cache.blockCount(), 2u);
     LazyVoxelCache::Reader reader(cache);
-    std::uint64_t computed = 0;
+    std::uint64_t computed = 0, work = 0;
     int calls = 0;
     auto f = [&](const Coord& c) {
         ++calls;
@@ -165,7 +166,7 @@ TEST(LazyVoxelCache, ComputesEachVoxelOnceAndKeepsIt)
     };
     for (int pass = 0; pass < 3; ++pass) {
         for (auto it = CoordBBox(Coord(0), Coord(15, 7, 7)).begin(); it; ++it) {
-            ASSERT_EQ(reader.get(*it, f, computed), f(*it));
+            ASSERT_EQ(reader.get(*it, f, computed, work), f(*it));
         }
     }
     // Three passes of checks call f directly 3 * 1024 times; the cache called it 1024 times.
@@ -173,8 +174,8 @@ TEST(LazyVoxelCache, ComputesEachVoxelOnceAndKeepsIt)
     EXPECT_EQ(calls, 1024 + 3 * 1024);
     // Outside the topology nothing is kept: every get computes.
     computed = 0;
-    reader.get(Coord(100), f, computed);
-    reader.get(Coord(100), f, computed);
+    reader.get(Coord(100), f, computed, work);
+    reader.get(Coord(100), f, computed, work);
     EXPECT_EQ(computed, 2u);
 }
 
@@ -186,18 +187,27 @@ TEST(LazyVoxelCache, ThreadsFillingTogetherSeeTheSameValues)
     topology.fill(box, true, true);
     topology.voxelizeActiveTiles();
     LazyVoxelCache cache(topology);
-    std::atomic<std::uint64_t> total{0};
-    auto f = [](const Coord& c) { return float(c.x() * 3 - c.y() * 5 + c.z() * 7); };
+    std::atomic<std::uint64_t> total{0}, totalWork{0};
     tbb::parallel_for(0, 64, [&](int) {
         LazyVoxelCache::Reader reader(cache);
-        std::uint64_t computed = 0;
+        std::uint64_t computed = 0, work = 0;
+        // Each computation is 3 units of work, counted where the reader stored its value.
+        auto f = [&work](const Coord& c) {
+            work += 3;
+            return float(c.x() * 3 - c.y() * 5 + c.z() * 7);
+        };
         for (auto it = box.begin(); it; ++it) {
-            if (reader.get(*it, f, computed) != f(*it)) ADD_FAILURE() << *it;
+            if (reader.get(*it, f, computed, work) != f(*it)) ADD_FAILURE() << *it;
+            work -= 3;  // the check's own call of f
         }
         total += computed;
+        totalWork += work;
     });
     // Races may compute a voxel more than once, never less, and never store another value.
     EXPECT_GE(total.load(), box.volume());
+    // Counts follow the stored values, not the schedule: each voxel once.
+    EXPECT_EQ(total.load(), box.volume());
+    EXPECT_EQ(totalWork.load(), 3 * box.volume());
 }
 
 } // namespace

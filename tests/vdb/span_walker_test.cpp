@@ -3,6 +3,7 @@
 /// Each test pins one edge case of the walk (signed zeros, grazing faces, tile aprons, ...).
 
 #include "support/test_volumes.h"
+#include "support/tree_voxels.h"
 #include "support/ulp.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"

@@ -1,0 +1,27 @@
+#pragma once
+/// @file image_io.h
+/// @brief OpenEXR and PNG output, each written atomically, and reading OpenEXR back.
+
+#include "zeta/image.h"
+
+#include <string>
+
+namespace zeta {
+
+/// @brief Float RGBA OpenEXR (ZIP), with the image's metadata as string attributes.
+/// @throw InputError naming the file if it cannot be written.
+void writeExr(const Image& image, const std::string& path);
+
+/// @brief 8-bit sRGB preview (RGB, clamped to [0, 1] before encoding).
+/// @throw InputError naming the file if it cannot be written.
+void writePng(const Image& image, const std::string& path);
+
+/// @brief Read an RGBA OpenEXR (missing channels read as 0) with its string attributes, and
+/// every other full-resolution channel (the AOVs) as a layer of Image::layers, in file order.
+/// @throw InputError naming the file if it cannot be read.
+Image readExr(const std::string& path);
+
+/// The sRGB transfer function of a linear value, clamped to [0, 1].
+double linearToSrgb(double linear);
+
+} // namespace zeta

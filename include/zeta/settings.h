@@ -1,0 +1,44 @@
+#pragma once
+/// @file settings.h
+/// @brief Every setting of a zeta-model render, with the CLI's defaults.
+
+#include "zeta/camera.h"
+#include "zeta/image.h"
+#include "zeta/options.h"
+
+#include <openvdb/openvdb.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace zeta {
+
+struct RenderSettings {
+    int width = 640, height = 480;
+    CameraSettings camera;
+    SamplerKind sampler = SamplerKind::Trilinear;
+    Quadrature quadrature = Quadrature::Riemann;
+    ZetaMode zeta = ZetaMode::Table;
+    int tableSize = 4096;              ///< intervals of the 1 - zeta table
+    double stepVoxels = 0.5;           ///< step, in units of the grid's shortest voxel edge
+    double offset = 0.5;               ///< where in each step the sample sits, in [0, 1)
+    bool jitter = false;               ///< draw the offset per pixel from a seeded hash
+    std::uint64_t seed = 0;            ///< seed of the jitter hash
+    openvdb::Vec3d background{0.0};    ///< I0 behind the volume (RGB)
+    double minTransmittance = 1e-6;    ///< early termination; 0 disables
+    ShadowMode shadows = ShadowMode::Exact;
+    double shadowStepVoxels = 1.0;     ///< shadow-ray step, in units of the shortest voxel edge
+    std::vector<std::string> aovs;     ///< layers to compute beside RGBA (aov.h)
+    bool dense = false;                ///< integrate through a dense copy, without the tree
+    int threads = 0;                   ///< 0: all cores
+    /// Render only these pixels of the width x height image (a farm tile); the image holds
+    /// them with its window set, and each is bit-identical to the whole render's.
+    std::optional<PixelRect> crop;
+};
+
+/// @brief Throws InputError naming the first option with an impossible value.
+void validate(const RenderSettings& settings);
+
+} // namespace zeta

@@ -1,0 +1,43 @@
+#pragma once
+/// @file stats.h
+/// @brief What a render did and what it cost.
+
+#include <cstdint>
+#include <string>
+
+namespace zeta {
+
+struct RenderStats {
+    std::uint64_t rays = 0;        ///< primary rays (pixels)
+    std::uint64_t raysHit = 0;     ///< rays that enter the volume's support box
+    std::uint64_t samples = 0;        ///< density evaluations along primary rays
+    std::uint64_t shadowSamples = 0;  ///< density evaluations along shadow rays (and filling shadow caches)
+    std::uint64_t spans = 0;       ///< spans walked (one per ray on the dense path)
+    std::uint64_t terminated = 0;  ///< rays stopped early by --min-transmittance
+    std::uint64_t cappedRays = 0;  ///< rays whose march was cut at kMaxRaySamples (render_budget.h)
+    double boxLength = 0.0;        ///< world ray length inside the support box, summed
+    double spanLength = 0.0;       ///< of which inside spans
+    double seconds = 0.0;          ///< integration wall time (after setup)
+    double setupSeconds = 0.0;     ///< span topology / dense copy / table
+    int threads = 0;
+    std::string effects;           ///< the effects the kernel computed (EffectSet::describe)
+
+    double skippedFraction() const { return boxLength > 0.0 ? 1.0 - spanLength / boxLength : 0.0; }
+    double samplesPerSecond() const { return seconds > 0.0 ? double(samples) / seconds : 0.0; }
+
+    RenderStats& operator+=(const RenderStats& o)
+    {
+        rays += o.rays;
+        raysHit += o.raysHit;
+        samples += o.samples;
+        shadowSamples += o.shadowSamples;
+        spans += o.spans;
+        terminated += o.terminated;
+        cappedRays += o.cappedRays;
+        boxLength += o.boxLength;
+        spanLength += o.spanLength;
+        return *this;
+    }
+};
+
+} // namespace zeta

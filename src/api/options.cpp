@@ -1,0 +1,34 @@
+/// @file options.cpp
+/// @brief zeta/options.h: the name tables' lists.
+
+#include "zeta/options.h"
+
+namespace zeta {
+
+std::string
+joinNames(const std::vector<std::string>& names, std::string_view last)
+{
+    std::string out;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        if (k > 0) out += k + 1 == names.size() ? std::string(last) : std::string(", ");
+        out += names[k];
+    }
+    return out;
+}
+
+bool
+isAovName(std::string_view name)
+{
+    for (auto n : kAovNames) {
+        if (n == name) return true;
+    }
+    return false;
+}
+
+std::vector<std::string>
+aovNames()
+{
+    return {kAovNames.begin(), kAovNames.end()};
+}
+
+} // namespace zeta

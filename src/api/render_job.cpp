@@ -1,0 +1,293 @@
+#include "zeta/render_job.h"
+
+#include "accuracy/error_estimate.h"
+#include "accuracy/reference.h"
+#include "core/format.h"
+#include "render/renderer.h"
+#include "vdb_render/vdb_render_model.h"
+#include "zeta/error.h"
+#include "zeta/files.h"
+#include "zeta/image_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+
+namespace zeta {
+
+namespace {
+
+/// Says in one line that the machine ran fewer threads than --threads asked for.
+void
+noteThreads(int requested, const RenderStats& stats, std::vector<std::string>& warnings)
+{
+    if (requested > stats.threads && stats.threads > 0) {
+        warnings.push_back("--threads " + str(requested) + ": this machine runs " + str(stats.threads) +
+                           " threads at once; rendered on " + str(stats.threads));
+    }
+}
+
+/// Whether no pixel of @a image has any opacity or colour.
+bool
+emptyImage(const Image& image)
+{
+    return std::all_of(image.rgba.begin(), image.rgba.end(), [](float v) { return v == 0.0f; });
+}
+
+/// Says why an image came out empty, when the reason is the input's: never a silent black frame.
+void
+noteEmpty(const DensityVolume& volume, const openvdb::Vec3d& sigmaPerDensity, bool emits, const RenderOutput& out,
+          std::vector<std::string>& warnings)
+{
+    if (!emptyImage(out.image)) return;
+    const std::string what = "the image is empty: ";
+    if (volume.valueVoxels().empty()) {
+        warnings.push_back(what + volume.label() + " has no active voxels");
+    } else if (out.stats.rays > 0 && out.stats.raysHit == 0) {
+        warnings.push_back(what + "the camera misses the volume (no ray enters its box)");
+    } else if (volume.maxValue() <= 0.0f) {
+        warnings.push_back(what + volume.label() + " holds no density above 0");
+    } else if (sigmaPerDensity == openvdb::Vec3d(0.0) && !emits) {
+        warnings.push_back(what + "the extinction is 0 (density scale 0, or no absorption or scattering)");
+    }
+}
+
+/// The EXR attributes of a vdb_render-model image: every setting that shaped it.
+std::vector<std::pair<std::string, std::string>>
+vdbRenderMetadata(const DensityVolume& volume, const VdbRenderSettings& s, const RenderStats& stats)
+{
+    std::string camera = std::string(nameOf(s.camera)) + " translate=" + str(s.translate);
+    if (s.rotate) camera += " rotate=" + str(*s.rotate);
+    if (s.lookat) camera += " lookat=" + str(*s.lookat) + " up=" + str(s.up);
+    if (s.camera == VdbRenderCamera::Perspective) {
+        camera += s.fov ? " fov=" + str(*s.fov) : " focal=" + str(s.focal);
+        camera += " aperture=" + str(s.aperture);
+    } else {
+        camera += " frame=" + str(s.frame);
+    }
+    camera += " near=" + str(s.nearPlane) + " far=" + str(s.farPlane);
+    return {{"zeta:grid", volume.label()},
+            {"zeta:model", std::string(nameOf(Model::VdbRender))},
+            {"zeta:effects", stats.effects},
+            {"zeta:absorb", str(s.absorb)},
+            {"zeta:scatter", str(s.scatter)},
+            {"zeta:light", str(s.lightDir) + " colour " + str(s.lightColor)},
+            {"zeta:gain", str(s.gain)},
+            {"zeta:cutoff", str(s.cutoff)},
+            {"zeta:step", str(s.step) + " voxels"},
+            {"zeta:shadowstep", str(s.shadowStep) + " voxels"},
+            {"zeta:shadows", s.shadowCache ? "cache, spacing " + str(s.shadowCacheSpacing) + " voxels" : "exact"},
+            {"zeta:camera", camera}};
+}
+
+ErrorSummary
+summaryOf(const EstimatedRender& e)
+{
+    return ErrorSummary{e.maxError, e.rmsError, e.stepVoxels, e.order, e.renders};
+}
+
+/// zeta's own model on the loaded @a volume, with the job's accuracy mode.
+RenderOutput
+renderZeta(const VolumeScene& volume, const RenderJob& job, const RenderControl& control)
+{
+    const RenderSettings& settings = job.scene.settings;
+    const Accuracy& a = job.accuracy;
+    RenderOutput out;
+    out.label = volume.density.label();
+    noteLoading(volume.density, out.warnings);
+    if (volume.field) noteLoading(*volume.field, out.warnings);
+
+    RenderResult result;
+    if (a.tolerance || a.estimateError) {
+        EstimatedRender e = a.tolerance ? renderToTolerance(volume, settings, *a.tolerance, control)
+                                        : renderWithErrorEstimate(volume, settings, control);
+        out.error = summaryOf(e);
+        if (a.tolerance && e.maxError > *a.tolerance) {
+            out.warnings.push_back("--tolerance " + str(*a.tolerance) + " not met: estimated max error " +
+                                   str(e.maxError) + " at step " + str(e.stepVoxels) + " voxels");
+        }
+        result = std::move(e.render);
+    } else if (a.reference) {
+        ReferenceResult ref = renderReference(volume, settings, control);
+        out.reference = ReferenceSummary{ref.stepVoxels, ref.lastChange, ref.converged};
+        if (!ref.converged) {
+            out.warnings.push_back("the reference did not converge: halving the step to " + str(ref.stepVoxels) +
+                                   " voxels still changed a pixel by " + str(ref.lastChange));
+        }
+        result = std::move(ref.render);
+    } else {
+        result = render(volume, settings, control);
+    }
+    out.image = std::move(result.image);
+    out.stats = result.stats;
+    out.camera = result.camera;
+    noteThreads(settings.threads, out.stats, out.warnings);
+    const Medium& m = volume.medium;
+    // Only grids emit where nothing absorbs; a constant source shines through its extinction.
+    const bool emits = volume.field || volume.transferFunction;
+    noteEmpty(volume.density, (m.sigmaA + m.sigmaS) * m.densityScale, emits, out, out.warnings);
+    if (settings.shadows == ShadowMode::Cache && !volume.effects().lights) {
+        out.warnings.push_back("--shadows cache: the scene has no lights that shine on the medium; nothing to cache");
+    }
+    return out;
+}
+
+/// vdb_render's model on @a volume's density grid.
+RenderOutput
+renderVdbRender(const DensityVolume& volume, const RenderJob& job, const RenderControl& control)
+{
+    RenderOutput out;
+    out.label = volume.label();
+    noteLoading(volume, out.warnings);
+    out.image = renderVdbRenderModel(volume.grid(), job.vdbRender, &out.stats, control);
+    out.stats.effects = std::string("vdb_render model: absorption, single scattering (1 directional light, ") +
+                        (job.vdbRender.shadowCache ? "shadow cache)" : "exact shadows)");
+    noteThreads(job.vdbRender.threads, out.stats, out.warnings);
+    noteEmpty(volume, job.vdbRender.absorb + job.vdbRender.scatter, false, out, out.warnings);
+    out.image.metadata = vdbRenderMetadata(volume, job.vdbRender, out.stats);
+    return out;
+}
+
+BadVoxelPolicy
+policyOf(const VolumeBinding& b)
+{
+    return b.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse;
+}
+
+/// The grids @a job's scene binds; with a scene file, a problem names the file and the JSON
+/// path that led to it (volume.file for a missing volume file, else volume).
+VolumeScene
+loadVolume(const RenderJob& job)
+{
+    if (job.sceneFile.empty()) return VolumeScene::load(job.scene);
+    try {
+        return VolumeScene::load(job.scene);
+    } catch (const InputError& e) {
+        const bool noFile = !std::filesystem::is_regular_file(job.scene.volume.file);
+        throw InputError(job.sceneFile + (noFile ? ": volume.file: " : ": volume: ") + e.what());
+    }
+}
+
+/// The image with only the AOV layers @a aovs (and the error estimate) kept.
+Image
+withLayers(const Image& image, const std::vector<std::string>& aovs)
+{
+    Image out = image;
+    out.layers.clear();
+    for (const auto& layer : image.layers) {
+        const std::string& name = layer.first;
+        bool keep = name == "error";
+        for (const std::string& aov : aovs) {
+            keep = keep || name.rfind(aov + ".", 0) == 0 || name.rfind(aov + "_", 0) == 0;
+        }
+        if (keep) out.layers.push_back(layer);
+    }
+    return out;
+}
+
+/// render(grids, job), untimed.
+RenderOutput
+renderGrids(const VolumeGrids& grids, const RenderJob& job, const RenderControl& control)
+{
+    const VolumeBinding& b = job.scene.volume;
+    validate(job);
+    if (job.model == Model::VdbRender) {
+        if (!grids.density) throw InputError("in-memory grids: no density grid given");
+        if (grids.emission || grids.temperature || grids.color) {
+            throw InputError("--model vdb_render renders a density grid alone: no emission, temperature or colour");
+        }
+        const std::string name = grids.density->getName();
+        return renderVdbRender(DensityVolume::fromGrid(grids.density, name.empty() ? "in-memory density grid" : name,
+                                                       policyOf(b), b.fromLevelSet),
+                               job, control);
+    }
+    return renderZeta(VolumeScene::fromGrids(job.scene, grids), job, control);
+}
+
+/// @a render() timed whole.
+template <typename RenderF>
+RenderOutput
+timed(RenderF&& render)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    RenderOutput out = render();
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+} // namespace
+
+Scene
+RenderJob::emissionAbsorptionScene()
+{
+    Scene scene;
+    scene.medium.sigmaA = openvdb::Vec3d(1.0);
+    scene.medium.sigmaS = openvdb::Vec3d(0.0);
+    scene.medium.source = openvdb::Vec3d(1.0);
+    return scene;
+}
+
+RenderOutput
+render(const RenderJob& job, const RenderControl& control)
+{
+    return timed([&] {
+        const VolumeBinding& b = job.scene.volume;
+        validate(job);
+        if (job.model == Model::VdbRender) {
+            return renderVdbRender(DensityVolume::load(b.file, b.density, policyOf(b), b.fromLevelSet), job, control);
+        }
+        return renderZeta(loadVolume(job), job, control);
+    });
+}
+
+RenderOutput
+render(const VolumeGrids& grids, const RenderJob& job, const RenderControl& control)
+{
+    return timed([&] { return renderGrids(grids, job, control); });
+}
+
+void
+validate(const RenderJob& job)
+{
+    if (job.model == Model::VdbRender) return validate(job.vdbRender);
+    validate(job.scene.settings);
+    const Accuracy& a = job.accuracy;
+    if (a.tolerance && !(*a.tolerance > 0.0)) throw InputError("--tolerance " + str(*a.tolerance) + ": must be > 0");
+    if (a.reference && (a.estimateError || a.tolerance)) {
+        throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
+    }
+}
+
+void
+checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs)
+{
+    for (const Output& out : outputs) {
+        const bool exr = hasExtension(out.path, ".exr");
+        if (!exr && !hasExtension(out.path, ".png")) {
+            throw InputError("-o " + out.path + ": the output must end in .exr or .png");
+        }
+        if (!exr && !out.aovs.empty()) throw InputError("--aov: " + out.path + " is a PNG, which holds RGBA only");
+        for (const std::string& input : inputs) {
+            std::error_code ec;
+            if (std::filesystem::equivalent(out.path, input, ec)) {
+                throw InputError("-o " + out.path + ": is the input file");
+            }
+        }
+        checkWritable(out.path);
+    }
+}
+
+void
+writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
+{
+    for (const Output& out : outputs) {
+        if (hasExtension(out.path, ".exr")) {
+            writeExr(withLayers(output.image, out.aovs), out.path);
+        } else {
+            writePng(output.image, out.path);
+        }
+    }
+}
+
+} // namespace zeta

@@ -1,0 +1,83 @@
+#include "zeta/image_parts.h"
+
+#include "core/format.h"
+#include "zeta/error.h"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace zeta {
+
+void
+checkCrop(const PixelRect& crop, int width, int height)
+{
+    if (crop.empty() || !crop.inside(width, height)) {
+        throw InputError("--crop " + str(crop.x0) + "," + str(crop.y0) + "," + str(crop.x1) + "," + str(crop.y1) +
+                         ": must be X0,Y0,X1,Y1 with 0 <= X0 < X1 <= " + str(width) + " and 0 <= Y0 < Y1 <= " +
+                         str(height) + " (pixels, X1 and Y1 exclusive)");
+    }
+}
+
+PixelRect
+tileOf(int index, int count, int width, int height)
+{
+    if (count < 1 || count > height || index < 0 || index >= count) {
+        throw InputError("--tile " + str(index) + "/" + str(count) + ": must be I/N with 0 <= I < N <= " +
+                         str(height) + " (the image's rows)");
+    }
+    // Row bands: band k starts at floor(k * height / count).
+    auto rowOf = [&](int k) { return int(std::int64_t(k) * height / count); };
+    return PixelRect{0, rowOf(index), width, rowOf(index + 1)};
+}
+
+Image
+mergeParts(const std::vector<Image>& parts, const std::vector<std::string>& names)
+{
+    if (parts.empty()) throw InputError("zeta merge: no parts given");
+    const Image& first = parts.front();
+    Image whole(first.displayWidth, first.displayHeight);
+    whole.metadata = first.metadata;
+    for (const auto& layer : first.layers) {
+        whole.layers.emplace_back(layer.first, std::vector<float>(whole.rgba.size() / 4, 0.0f));
+    }
+    std::vector<std::uint8_t> covered(whole.rgba.size() / 4, 0);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const Image& part = parts[k];
+        const std::string& name = names.at(k);
+        if (part.displayWidth != whole.width || part.displayHeight != whole.height) {
+            throw InputError(name + ": a part of a " + str(part.displayWidth) + "x" + str(part.displayHeight) +
+                             " image, not of " + str(whole.width) + "x" + str(whole.height) + " like " + names[0]);
+        }
+        if (part.window.empty() || !part.window.inside(whole.width, whole.height)) {
+            throw InputError(name + ": its pixels lie outside its image");
+        }
+        bool sameLayers = part.layers.size() == first.layers.size();
+        for (std::size_t l = 0; sameLayers && l < part.layers.size(); ++l) {
+            sameLayers = part.layers[l].first == first.layers[l].first;
+        }
+        if (!sameLayers) throw InputError(name + ": its layers differ from those of " + names[0]);
+        const PixelRect& w = part.window;
+        for (int j = w.y0; j < w.y1; ++j) {
+            for (int i = w.x0; i < w.x1; ++i) {
+                const std::size_t p = whole.indexOf(i, j);
+                if (covered[p]) {
+                    throw InputError(name + ": pixel (" + str(i) + ", " + str(j) + ") is in another part too");
+                }
+                covered[p] = 1;
+                std::copy_n(part.pixel(i, j), 4, whole.pixel(i, j));
+                for (std::size_t l = 0; l < part.layers.size(); ++l) {
+                    whole.layers[l].second[p] = part.layers[l].second[part.indexOf(i, j)];
+                }
+            }
+        }
+    }
+    const auto hole = std::find(covered.begin(), covered.end(), 0);
+    if (hole != covered.end()) {
+        const std::size_t p = std::size_t(hole - covered.begin());
+        throw InputError("zeta merge: pixel (" + str(p % whole.width) + ", " + str(p / whole.width) +
+                         ") is in no part: the parts do not cover the image");
+    }
+    return whole;
+}
+
+} // namespace zeta
