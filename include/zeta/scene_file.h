@@ -3,7 +3,7 @@
 /// @brief Reading a Scene from a JSON scene file.
 ///
 /// The schema (docs/scene-file.md says the same for users). Only "volume.file" is required;
-/// everything else defaults to the C++ structs' defaults (scene.h, render_settings.h,
+/// everything else defaults to the C++ structs' defaults (scene.h, settings.h,
 /// camera.h). Unknown keys, duplicate keys, wrong types (no string -> number coercion; an
 /// integer where an integer is meant; true/false for booleans) and out-of-range values are
 /// errors. Every number must be finite. Relative paths (the volume, a ParaView file, the

@@ -333,8 +333,11 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     Image image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
     RenderStats total;
     total.threads = threads;
-    // VolumeRayIntersector refuses an empty tree (so does vdb_render); nothing shows.
-    if (grid.empty()) {
+    // VolumeRayIntersector refuses an empty tree (so does vdb_render); nothing shows. Why the
+    // test for an active value too: a tree of nodes without one leaves the intersector's bbox
+    // inverted (INT_MAX..INT_MIN), and its DDA then steps past the int range. (The iterator
+    // stops at the first active value, on this thread.)
+    if (grid.empty() || !grid.tree().cbeginValueOn()) {
         total.rays = image.rgba.size() / 4;
         if (stats) *stats = total;
         return image;

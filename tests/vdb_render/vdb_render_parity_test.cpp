@@ -9,8 +9,10 @@
 #include "zeta/image_io.h"
 
 #include <gtest/gtest.h>
+
 #include <openvdb/io/File.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -397,6 +399,23 @@ TEST(VdbRenderModel, SameImageForAnyThreadCount)
     const Image two = renderVdbRenderModel(*grid, s);
     EXPECT_EQ(compareImages(one, two).maxAbs, 0.0);
     EXPECT_GT(channelMean(one, 3), kMinMeanAlpha);
+}
+
+TEST(VdbRenderModel, NodesWithoutOneActiveValueRenderTransparent)
+{
+    // A fuzzer's file (fuzz/findings/vdb_render/inverted-bbox-0d15a96d.vdb): internal nodes far
+    // out and no active value left the intersector's bbox inverted, and its DDA overflowed int.
+    test::initOpenVdb();
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->tree().touchLeaf(openvdb::Coord(-(1 << 30), 5, 7));
+    grid->tree().touchLeaf(openvdb::Coord(1 << 29, -3, 2));
+    ASSERT_GT(grid->tree().leafCount(), 0u);
+    ASSERT_EQ(grid->activeVoxelCount(), 0u);
+    VdbRenderSettings s = smallImage();
+    RenderStats stats;
+    const Image image = renderVdbRenderModel(*grid, s, &stats);
+    EXPECT_TRUE(std::all_of(image.rgba.begin(), image.rgba.end(), [](float v) { return v == 0.0f; }));
+    EXPECT_EQ(stats.rays, std::uint64_t(s.width) * std::uint64_t(s.height));
 }
 
 /// The shadow cache's bound against exact shadows on smoke1 (RMSE of RGBA): the blend of
