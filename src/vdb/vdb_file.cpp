@@ -112,9 +112,11 @@ writeGrid(const openvdb::FloatGrid::ConstPtr& ptr, const std::string& path)
     w.name = grid.getName();
     w.gridClass = openvdb::GridBase::gridClassToString(grid.getGridClass());
     w.activeVoxels = grid.activeVoxelCount();
-    for (auto it = grid.tree().cbeginValueOn(); it; ++it) {
-        if (it.isTileValue()) ++w.activeTiles;
-    }
+    // Tiles only: the iterator stops above the leaves, so a cloud of tens of millions of
+    // voxels costs its nodes here, not its voxels.
+    auto tile = grid.tree().cbeginValueOn();
+    tile.setMaxDepth(tile.getLeafDepth() - 1);
+    for (; tile; ++tile) ++w.activeTiles;
     w.indexBox = boxText(grid.evalActiveVoxelBoundingBox());
     w.memoryMiB = double(grid.memUsage()) / double(1u << 20);
     if (w.activeVoxels == 0) w.warnings.push_back(path + ": the grid has no active voxels (it renders empty)");
