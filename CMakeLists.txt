@@ -47,6 +47,11 @@ if(ZETA_SANITIZE)
     add_compile_options(-g1)
   endif()
   add_link_options(-fsanitize=${ZETA_SANITIZE})
+  # -O1, as the sanitizers' and libFuzzer's documentation build: the checks, not the
+  # optimizer, bound a sanitized run's speed, and -O2's inlining took a quarter more of the
+  # build (a kernel file: 122 s of CPU at -O2, 94 s at -O1). Added last, it overrides the
+  # build type's level.
+  add_compile_options(-O1)
 endif()
 # How many times longer the tests' time bounds (hang checks, ctest's timeouts) are: the
 # sanitizers' checks make everything several times slower, TSan's most.
@@ -66,6 +71,14 @@ function(zeta_precompile target)
     target_precompile_headers(${target} PRIVATE <openvdb/openvdb.h> ${ARGN})
   endif()
 endfunction()
+
+# Unity builds: each target's files are compiled in batches, so the headers and templates
+# they share (CLI11, GoogleTest, OpenVDB's) are parsed and instantiated once a batch, not once
+# a file. The kernels stay files of their own (src/CMakeLists.txt): each is large alone, and
+# apart they compile in parallel. ZETA_UNITY=OFF rebuilds one file at a time while developing.
+option(ZETA_UNITY "Compile each target's files in batches (a unity build)" ON)
+set(CMAKE_UNITY_BUILD ${ZETA_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 add_subdirectory(src)
 if(NOT ZETA_SANITIZE AND NOT ZETA_FUZZ)

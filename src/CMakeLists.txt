@@ -22,8 +22,7 @@ add_library(zeta_lib SHARED
   render/pixel_loop.cpp
   render/kernel.cpp
   render/kernels_emission_absorption.cpp
-  render/kernels_single_scattering_grey.cpp
-  render/kernels_single_scattering_rgb.cpp
+  render/kernels_single_scattering.cpp
   render/kernels_transfer_function.cpp
   render/shadow_cache.cpp
   render/settings_validation.cpp
@@ -42,6 +41,9 @@ add_library(zeta_lib SHARED
   api/render_job.cpp
   api/frame_sequence.cpp
 )
+# The kernels are the library's largest files: each compiles on its own, in parallel.
+set_source_files_properties(render/kernels_emission_absorption.cpp render/kernels_single_scattering.cpp
+                            render/kernels_transfer_function.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The version header, generated from project(); installed beside zeta.h.
 configure_file(${PROJECT_SOURCE_DIR}/include/zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)
 # The public API is include/zeta/*.h alone (<zeta/zeta.h>); src/ is the library's own. The CLI

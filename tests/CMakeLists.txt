@@ -68,11 +68,16 @@ endif()
 # baseline x86-64), so the tests check the same numbers.
 set(zeta_test_optimization -O1)
 
+# The volumes and settings both test programs build their cases from, compiled once.
+add_library(zeta_test_support STATIC support/test_volumes.cpp)
+target_compile_options(zeta_test_support PRIVATE ${zeta_test_optimization})
+target_include_directories(zeta_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zeta_test_support PUBLIC zeta_internal GTest::gtest)
+
 # Library tests: in-memory volumes, the renderer called directly.
-add_executable(zeta_tests support/test_volumes.cpp ${zeta_library_tests})
+add_executable(zeta_tests ${zeta_library_tests})
 target_compile_options(zeta_tests PRIVATE ${zeta_test_optimization})
-target_include_directories(zeta_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(zeta_tests PRIVATE zeta_cli zeta_internal GTest::gtest_main)
+target_link_libraries(zeta_tests PRIVATE zeta_cli zeta_test_support GTest::gtest_main)
 zeta_precompile(zeta_tests <gtest/gtest.h>)
 target_compile_definitions(zeta_tests PRIVATE
   ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
@@ -81,10 +86,9 @@ target_compile_definitions(zeta_tests PRIVATE
 gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
 
 # CLI tests: the real executable, run as a user would, on files written by the test.
-add_executable(zeta_cli_tests support/test_volumes.cpp support/cli_runner.cpp ${zeta_cli_tests})
+add_executable(zeta_cli_tests support/cli_runner.cpp ${zeta_cli_tests})
 target_compile_options(zeta_cli_tests PRIVATE ${zeta_test_optimization})
-target_include_directories(zeta_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(zeta_cli_tests PRIVATE zeta_internal GTest::gtest_main)
+target_link_libraries(zeta_cli_tests PRIVATE zeta_test_support GTest::gtest_main)
 zeta_precompile(zeta_cli_tests <gtest/gtest.h>)
 add_dependencies(zeta_cli_tests zeta)
 target_compile_definitions(zeta_cli_tests PRIVATE

@@ -2,6 +2,7 @@
 
 #include "accuracy/error_estimate.h"
 #include "accuracy/reference.h"
+#include "core/stopwatch.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 #include "zeta/image_difference.h"
@@ -52,13 +53,6 @@ constexpr double kToleranceCostInRenders = 16.0;
 /// The step, in voxels, renderToTolerance() starts each tolerance of the sweep from.
 constexpr double kToleranceStartStep = 1.0;
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince(Clock::time_point t0)
-{
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// Rules that take point samples on the step lattice, in the order a study runs them.
 constexpr Quadrature kSteppedRules[] = {Quadrature::Riemann, Quadrature::Max, Quadrature::Linear};

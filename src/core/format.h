@@ -1,6 +1,6 @@
 #pragma once
 /// @file format.h
-/// @brief Values as messages and metadata print them: "x,y,z" for vectors, ostream's
+/// @brief Values as messages and metadata print them: "x,y,z" or "(x,y,z)" for vectors, ostream's
 /// default for numbers, "[x,y,z] -> [x,y,z] (WxHxD)" for index boxes.
 
 #include <openvdb/openvdb.h>
@@ -15,6 +15,15 @@ str(const openvdb::Vec3d& v)
 {
     std::ostringstream os;
     os << v[0] << "," << v[1] << "," << v[2];
+    return os.str();
+}
+
+/// "(x,y,z)", the parts joined by @a separator.
+inline std::string
+tuple(const openvdb::Vec3d& v, const char* separator = ",")
+{
+    std::ostringstream os;
+    os << "(" << v[0] << separator << v[1] << separator << v[2] << ")";
     return os.str();
 }
 

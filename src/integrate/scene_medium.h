@@ -16,6 +16,7 @@
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace zeta {
@@ -180,13 +181,17 @@ struct NoTint {
     openvdb::Vec3d operator()(const openvdb::Vec3d& /*p*/) { return openvdb::Vec3d(1.0); }
 };
 
-/// @brief A colour grid multiplying the albedo (in-scattered light and ambient) and emission.
+/// @brief A colour grid multiplying the albedo (in-scattered light and ambient) and emission;
+/// white where the scene has none.
+/// @details Why white at run time: the lit kernels take this tint with or without a grid
+/// (beside a sample's shadow rays the test costs nothing, and a template argument doubled
+/// the lit kernels to compile); white multiplies by exactly 1, so the image is NoTint's.
 template <typename ColorSamplerT>
 struct GridTint {
     static constexpr bool kEnabled = true;
-    ColorSamplerT color;
-    openvdb::Vec3d background;  ///< the colour between the grid's nodes
-    openvdb::Vec3d operator()(const openvdb::Vec3d& p) { return color(p); }
+    std::optional<ColorSamplerT> color;
+    openvdb::Vec3d background{1.0};  ///< the colour between the grid's nodes
+    openvdb::Vec3d operator()(const openvdb::Vec3d& p) { return color ? (*color)(p) : openvdb::Vec3d(1.0); }
 };
 
 /// @brief The constant terms: a source radiance (emission) and ambient * albedo (scatter).

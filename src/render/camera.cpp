@@ -1,5 +1,6 @@
 #include "zeta/camera.h"
 
+#include "core/format.h"
 #include "zeta/error.h"
 
 #include <cmath>
@@ -14,14 +15,6 @@ constexpr double kMinUpSine = 1e-9;
 
 /// Where the automatic camera looks from: the +z side, so it looks along -z.
 const openvdb::Vec3d kAutoViewAxis(0.0, 0.0, 1.0);
-
-std::string
-vec(const openvdb::Vec3d& v)
-{
-    std::ostringstream os;
-    os << "(" << v[0] << "," << v[1] << "," << v[2] << ")";
-    return os.str();
-}
 
 } // namespace
 
@@ -61,11 +54,11 @@ Camera::resolve(const CameraSettings& s, const openvdb::BBoxd& bounds, int width
     }
 
     const openvdb::Vec3d view = c.mLookat - c.mEye;
-    if (!(view.length() > 0.0)) throw InputError("camera: --eye and --lookat are the same point " + vec(c.mEye));
+    if (!(view.length() > 0.0)) throw InputError("camera: --eye and --lookat are the same point " + tuple(c.mEye));
     c.mForward = view.unitSafe();
     const openvdb::Vec3d right = c.mForward.cross(s.up);
     if (!(right.length() > kMinUpSine * s.up.length())) {
-        throw InputError("camera: --up " + vec(s.up) + " is parallel to the view direction " + vec(c.mForward));
+        throw InputError("camera: --up " + tuple(s.up) + " is parallel to the view direction " + tuple(c.mForward));
     }
     c.mRight = right.unitSafe();
     c.mUpOrtho = c.mRight.cross(c.mForward);
@@ -90,10 +83,10 @@ Camera::describe() const
 {
     std::ostringstream os;
     if (orthographic()) {
-        os << "orthographic eye=" << vec(mEye) << " lookat=" << vec(mLookat) << " up=" << vec(mUp)
+        os << "orthographic eye=" << tuple(mEye) << " lookat=" << tuple(mLookat) << " up=" << tuple(mUp)
            << " width=" << mOrthoWidth;
     } else {
-        os << "perspective eye=" << vec(mEye) << " lookat=" << vec(mLookat) << " up=" << vec(mUp)
+        os << "perspective eye=" << tuple(mEye) << " lookat=" << tuple(mLookat) << " up=" << tuple(mUp)
            << " fov=" << mFov;
     }
     return os.str();

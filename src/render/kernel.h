@@ -37,8 +37,9 @@ namespace zeta {
 
 /// Which emission term a kernel computes.
 enum class EmissionKind { None, Field, Density };
-/// Which lights a kernel computes: none, shadow rays for all, or cached directional shadows.
-enum class LightKind { None, Exact, Cached };
+/// Which lights a kernel computes: none, or single scattering from every light, each through
+/// its shadow ray or (a directional light in cache mode, IndexLight::cache) its shadow cache.
+enum class LightKind { None, SingleScattering };
 
 /// @brief Everything the per-pixel work reads, shared by all threads; built by render().
 struct KernelContext {
@@ -269,11 +270,15 @@ template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind
 RenderStats
 Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::run(const KernelContext& c)
 {
+    // Why the dense path always accumulates AOVs (writing only the layers asked for): it is
+    // the check on the sparse path, not the one users wait for, and one kernel for both halves
+    // its kernels to compile. The AOVs only read the march, so the image is the same.
+    using DenseKernel = Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, true, Tint>;
     const bool dense = c.denseDensity != nullptr;
     if (c.sampler == SamplerKind::Nearest) {
-        return dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
+        return dense ? DenseKernel::template runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
     }
-    return dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
+    return dense ? DenseKernel::template runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
 }
 
 template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind Lights, bool Constant, bool Aovs,
@@ -309,10 +314,8 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
             Marcher marcher(SamplerT<Voxels>(voxels(c.densityBricks, c.denseDensity)), walker(), c.box, c.shadowDt,
                             c.backgroundDensity, c.shadowStopDepth);
             std::vector<CacheSampler> caches;
-            if constexpr (Lights == LightKind::Cached) {
-                for (const IndexLight& l : c.lights) {
-                    if (l.cache >= 0) caches.emplace_back(*c.shadowCaches[l.cache], marcher, l.toLightIndex, c.box, c.sampler);
-                }
+            for (const IndexLight& l : c.lights) {
+                if (l.cache >= 0) caches.emplace_back(*c.shadowCaches[l.cache], marcher, l.toLightIndex, c.box, c.sampler);
             }
             return SingleScattering<Spectrum, Marcher, CacheSampler>(c.lights, c.albedo,
                                                                      Spectrum(extinction.sigmaPerValue), c.anisotropy,
@@ -321,7 +324,8 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
     };
     auto tint = [&]() {
         if constexpr (Tint) {
-            return GridTint<ColorSampler>{ColorSampler(c.color->tree()), openvdb::Vec3d(c.color->background())};
+            using Colour = GridTint<ColorSampler>;
+            return c.color ? Colour{ColorSampler(c.color->tree()), openvdb::Vec3d(c.color->background())} : Colour{};
         } else {
             return NoTint{};
         }

@@ -12,12 +12,9 @@ namespace zeta {
 /// every rule (linear and exact for the grey constant-source model only).
 RenderStats runEmissionAbsorption(const KernelContext& c, const EffectSet& e, Quadrature rule, bool aovs);
 
-/// @brief Single scattering (riemann), grey extinction; emission and the constant terms
-/// ride along in every lit kernel.
-RenderStats runSingleScatteringGrey(const KernelContext& c, const EffectSet& e, LightKind shadows, bool aovs);
-
-/// @brief Single scattering (riemann), RGB extinction.
-RenderStats runSingleScatteringRgb(const KernelContext& c, const EffectSet& e, LightKind shadows, bool aovs);
+/// @brief Single scattering (riemann), grey or RGB extinction, each light with its shadow
+/// rays or cache; emission, the colour grid and the constant terms ride along.
+RenderStats runSingleScattering(const KernelContext& c, const EffectSet& e);
 
 /// @brief A transfer function: extinction and source from the density (riemann).
 RenderStats runTransferFunction(const KernelContext& c, bool aovs);

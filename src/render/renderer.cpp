@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include "core/format.h"
+#include "core/stopwatch.h"
 #include "render/arena.h"
 #include "render/kernels.h"
 #include "render/render_budget.h"
@@ -29,13 +30,6 @@ namespace {
 /// between 4097 nodes stays within 1e-6 relative of the function (blackbody_test pins it).
 constexpr int kFieldTableSize = 4096;
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince(Clock::time_point t0)
-{
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 openvdb::Vec3d
 safeRatio(const openvdb::Vec3d& a, const openvdb::Vec3d& b)
@@ -277,12 +271,8 @@ RenderStats
 runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
 {
     const bool aovs = !s.aovs.empty();
-    const LightKind shadows = s.shadows == ShadowMode::Cache ? LightKind::Cached : LightKind::Exact;
     if (effects.transfer) return runTransferFunction(c, aovs);
-    if (effects.lights) {
-        return effects.chromatic ? runSingleScatteringRgb(c, effects, shadows, aovs)
-                                 : runSingleScatteringGrey(c, effects, shadows, aovs);
-    }
+    if (effects.lights) return runSingleScattering(c, effects);
     return runEmissionAbsorption(c, effects, s.quadrature, aovs);
 }
 

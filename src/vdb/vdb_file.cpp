@@ -4,6 +4,7 @@
 #include "zeta/vdb_file.h"
 
 #include "core/format.h"
+#include "core/stopwatch.h"
 #include "vdb/density_volume.h"
 #include "vdb/grid_catalog.h"
 #include "zeta/error.h"
@@ -18,14 +19,6 @@
 namespace zeta {
 
 namespace {
-
-std::string
-vec(const openvdb::Vec3d& v)
-{
-    std::ostringstream os;
-    os << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
-    return os.str();
-}
 
 std::string
 bytes(openvdb::Index64 n)
@@ -64,7 +57,7 @@ describeGrid(std::ostream& os, const CatalogEntry& e, const openvdb::GridBase& g
     os << "grid '" << e.selector << "'\n"
        << "  type          " << e.type << (e.scalar ? " (scalar: renderable)" : "") << "\n"
        << "  class         " << openvdb::GridBase::gridClassToString(g.getGridClass()) << "\n"
-       << "  voxel size    " << vec(g.voxelSize()) << (g.hasUniformVoxels() ? " (uniform)" : " (non-uniform)") << "\n"
+       << "  voxel size    " << tuple(g.voxelSize(), ", ") << (g.hasUniformVoxels() ? " (uniform)" : " (non-uniform)") << "\n"
        << "  transform     " << g.transform().mapType() << (g.transform().isLinear() ? "" : " (frustum)") << "\n";
     if (g.transform().isLinear()) {
         const openvdb::Mat4d m = g.transform().baseMap()->getAffineMap()->getMat4();
@@ -77,7 +70,7 @@ describeGrid(std::ostream& os, const CatalogEntry& e, const openvdb::GridBase& g
     os << "  index bbox    " << boxText(active) << "\n";
     if (!active.empty()) {
         const openvdb::BBoxd world = worldBoxOf(active, g.transform());
-        os << "  world bbox    " << vec(world.min()) << " -> " << vec(world.max()) << "\n";
+        os << "  world bbox    " << tuple(world.min(), ", ") << " -> " << tuple(world.max(), ", ") << "\n";
     }
     if (auto f = openvdb::gridConstPtrCast<openvdb::FloatGrid>(g.copyGrid())) {
         os << "  leaf nodes    " << f->tree().leafCount() << "\n";
@@ -123,12 +116,6 @@ writeGrid(const openvdb::FloatGrid::ConstPtr& ptr, const std::string& path)
     return w;
 }
 
-double
-secondsSince(std::chrono::steady_clock::time_point t0)
-{
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 } // namespace
 
 std::string
@@ -152,7 +139,7 @@ convertVolume(const ConvertJob& job)
         throw InputError("--out " + job.output + ": is the input file");
     }
 
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     const DensityVolume volume = DensityVolume::load(
         job.input, job.grid, job.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse, job.fromLevelSet);
     std::vector<std::string> warnings;
@@ -176,7 +163,7 @@ writeFractalCloud(const FractalCloudSettings& s, const std::string& path)
     validate(s);
     checkVdbOutput(path);
     initializeOpenVdb();
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     const openvdb::FloatGrid::Ptr grid = makeFractalCloud(s);
     const double generated = secondsSince(t0);
     // Full precision: the renderer's accuracy checks compare against these exact values.

@@ -1,6 +1,7 @@
 #include "vdb_render/vdb_render_model.h"
 
 #include "core/format.h"
+#include "core/stopwatch.h"
 #include "render/arena.h"
 #include "render/pixel_loop.h"
 #include "render/render_budget.h"
@@ -38,13 +39,6 @@ using Ray = openvdb::math::Ray<double>;
 using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::FloatGrid>;
 
 
-using Clock = std::chrono::steady_clock;
-
-double
-secondsSince(Clock::time_point t0)
-{
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// The per-render constants of VolumeRender::render, in index space.
 struct Medium {

@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace accuracy_study_test {
 
 /// A tiny study: 16x12 pixels, two steps, two tolerances, one render a run.
 constexpr int kWidth = 16, kHeight = 12;
@@ -267,5 +267,5 @@ TEST(AccuracyStudy, BadPlansAreRefusedBeforeRendering)
         << "a table size the renderer refuses";
 }
 
-} // namespace
+} // namespace accuracy_study_test
 } // namespace zeta

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 namespace zeta {
-namespace {
+namespace error_estimate_test {
 
 /// The promise: estimate and true error within this factor of each other.
 constexpr double kEstimateFactor = 2.0;
@@ -95,5 +95,5 @@ TEST(ErrorEstimate, ToleranceIsMetAndTheTrueErrorFollows)
     }
 }
 
-} // namespace
+} // namespace error_estimate_test
 } // namespace zeta

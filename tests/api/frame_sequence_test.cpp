@@ -14,7 +14,7 @@
 #include <iterator>
 
 namespace zeta::test {
-namespace {
+namespace frame_sequence_test {
 
 namespace fs = std::filesystem;
 
@@ -163,5 +163,5 @@ TEST(Sequence, RefusesPathsWithoutAFramePattern)
     EXPECT_THROW(run(job, o), InputError);
 }
 
-} // namespace
+} // namespace frame_sequence_test
 } // namespace zeta::test

@@ -22,7 +22,7 @@
 #include <thread>
 
 namespace zeta::test {
-namespace {
+namespace render_api_test {
 
 using Clock = std::chrono::steady_clock;
 
@@ -232,5 +232,5 @@ TEST(RenderApi, DefaultsAreTheCliDefaults)
     EXPECT_EQ(job.model, Model::Zeta);
 }
 
-} // namespace
+} // namespace render_api_test
 } // namespace zeta::test

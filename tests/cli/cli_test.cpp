@@ -27,7 +27,7 @@
 #include <vector>
 
 namespace zeta::test {
-namespace {
+namespace cli_test {
 
 namespace fs = std::filesystem;
 
@@ -747,5 +747,5 @@ TEST_F(Cli, StudyHelpListsSceneAndStudyOptions)
     }
 }
 
-} // namespace
+} // namespace cli_test
 } // namespace zeta::test

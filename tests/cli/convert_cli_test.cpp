@@ -18,7 +18,7 @@
 #include <vector>
 
 namespace zeta::test {
-namespace {
+namespace convert_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -117,5 +117,5 @@ TEST_F(ConvertCli, RefusesBadInputWritingNothing)
     expectOutputEmpty();
 }
 
-} // namespace
+} // namespace convert_cli_test
 } // namespace zeta::test

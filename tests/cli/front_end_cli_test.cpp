@@ -22,7 +22,7 @@
 #include <vector>
 
 namespace zeta::test {
-namespace {
+namespace front_end_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -325,5 +325,5 @@ TEST_F(FrontEndCli, TheSceneFileSchemaExampleRendersVerbatimBesideSmoke1)
     EXPECT_TRUE(fs::exists(out("smoke.png")));
 }
 
-} // namespace
+} // namespace front_end_cli_test
 } // namespace zeta::test

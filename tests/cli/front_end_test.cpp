@@ -16,7 +16,7 @@
 #include <string>
 
 namespace zeta::cli {
-namespace {
+namespace front_end_test {
 
 TEST(ParseErrors, EditDistanceCountsInsertionsDeletionsAndSubstitutions)
 {
@@ -111,5 +111,5 @@ TEST(OptionTables, EveryChoiceParsesByItsNameAndRefusesOthersNamingTheChoices)
     EXPECT_EQ(nameOf(VdbRenderCamera::Orthographic), "ortho");
 }
 
-} // namespace
+} // namespace front_end_test
 } // namespace zeta::cli

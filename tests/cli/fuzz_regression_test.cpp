@@ -14,7 +14,7 @@
 #include <filesystem>
 
 namespace zeta::test {
-namespace {
+namespace fuzz_regression_test {
 
 namespace fs = std::filesystem;
 
@@ -59,5 +59,5 @@ TEST(FuzzRegressionCli, EveryVdbFindingRendersOrIsRefusedInOneLine)
     EXPECT_GE(files, 2);
 }
 
-} // namespace
+} // namespace fuzz_regression_test
 } // namespace zeta::test

@@ -21,7 +21,7 @@
 #include <thread>
 
 namespace zeta::test {
-namespace {
+namespace interrupt_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -132,5 +132,5 @@ TEST(InterruptCli, ASequenceKilledAtRandomMomentsResumesToEveryFrameCorrect)
     }
 }
 
-} // namespace
+} // namespace interrupt_cli_test
 } // namespace zeta::test

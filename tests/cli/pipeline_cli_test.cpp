@@ -16,7 +16,7 @@
 #include <sstream>
 
 namespace zeta::test {
-namespace {
+namespace pipeline_cli_test {
 
 namespace fs = std::filesystem;
 
@@ -194,5 +194,5 @@ TEST_F(PipelineCli, SlurmArrayTasksRunAsSlurmRunsThemGiveTheFullRenders)
     for (int f = 1; f <= 3; ++f) expectSamePixels(framePath(out, f), framePath(mDir + "/full/fog.####.exr", f));
 }
 
-} // namespace
+} // namespace pipeline_cli_test
 } // namespace zeta::test

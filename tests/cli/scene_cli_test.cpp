@@ -22,7 +22,7 @@
 #include <vector>
 
 namespace zeta::test {
-namespace {
+namespace scene_cli_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -401,5 +401,5 @@ TEST_F(SceneCli, VdbRenderModelRefusesASceneFile)
     expectOutputEmpty();
 }
 
-} // namespace
+} // namespace scene_cli_test
 } // namespace zeta::test

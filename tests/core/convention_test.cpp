@@ -16,7 +16,7 @@
 #include <random>
 
 namespace zeta {
-namespace {
+namespace convention_test {
 
 using openvdb::Coord;
 using openvdb::Vec3d;
@@ -204,5 +204,5 @@ TEST(Convention, DenseSamplersMatchTreeSamplersBitForBit)
     EXPECT_GT(nonZero, kPoints / 100);
 }
 
-} // namespace
+} // namespace convention_test
 } // namespace zeta

@@ -16,7 +16,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace fractal_cloud_test {
 
 using openvdb::Coord;
 
@@ -225,5 +225,5 @@ TEST(FractalCloud, HighestOctaveAtHalfACyclePerVoxelIsAccepted)
     EXPECT_GT(makeFractalCloud(s)->activeVoxelCount(), 0u);
 }
 
-} // namespace
+} // namespace fractal_cloud_test
 } // namespace zeta

@@ -14,7 +14,7 @@
 #include <vector>
 
 namespace zeta::test {
-namespace {
+namespace image_parts_test {
 
 TEST(TileOf, BandsCoverEveryRowOnceWithHeightsWithinOne)
 {
@@ -198,5 +198,5 @@ TEST(MergeParts, RefusesOverlapsHolesAndMismatches)
     refused({}, "no parts");
 }
 
-} // namespace
+} // namespace image_parts_test
 } // namespace zeta::test

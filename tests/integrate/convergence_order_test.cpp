@@ -14,7 +14,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace convergence_order_test {
 
 using openvdb::Vec3d;
 
@@ -197,5 +197,5 @@ TEST(ConvergenceOrder, LinearSourceWeightsKeepRelativePrecisionForTinyDepths)
     }
 }
 
-} // namespace
+} // namespace convergence_order_test
 } // namespace zeta

@@ -12,7 +12,7 @@
 #include <numbers>
 
 namespace zeta {
-namespace {
+namespace optical_table_test {
 
 /// @brief Linear interpolation of phi on nodes h apart errs by at most h^2/8 * max|phi''|.
 /// @details phi(x) = integral over s in [0,1] of exp(-x s), so phi''(x) = integral of
@@ -161,12 +161,6 @@ TEST(OpticalTable, ZeroMaxDepthAnswersEverythingExactly)
     }
 }
 
-} // namespace
-} // namespace zeta
-
-namespace zeta {
-namespace {
-
 /// The combined step of ExactZeta and TableZeta: both 1 - zeta and zeta keep their relative
 /// precision from depth 1e-12 (1 - zeta tiny) to 700 (zeta tiny), across zeta = 1/2 where
 /// the formula switches, with one transcendental per call.
@@ -193,5 +187,5 @@ TEST(ZetaStep, BothHalvesKeepTheirRelativePrecisionAtEveryDepth)
     }
 }
 
-} // namespace
+} // namespace optical_table_test
 } // namespace zeta

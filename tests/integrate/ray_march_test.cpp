@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace ray_march_test {
 
 /// What stepwise and closed-form sums may differ by: each of at most ~10^4 steps rounds
 /// by about an ulp, so 1e-12 relative leaves room while catching any missed or extra step.
@@ -456,5 +456,5 @@ TEST(RayMarch, SamplesSitAtLatticeMidpointsForEverySpanSource)
     }
 }
 
-} // namespace
+} // namespace ray_march_test
 } // namespace zeta

@@ -13,7 +13,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace analytic_box_test {
 
 /// Odd, so the centre pixel's ray passes through the eye exactly (screen coordinate 0).
 constexpr int kImageSide = 9;
@@ -307,5 +307,5 @@ TEST(AnalyticBox, EmptyVolumeIsNeverHit)
     }
 }
 
-} // namespace
+} // namespace analytic_box_test
 } // namespace zeta

@@ -10,7 +10,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace camera_test {
 
 using openvdb::BBoxd;
 using openvdb::Vec3d;
@@ -320,5 +320,5 @@ TEST(Camera, UpParallelToViewIsRefused)
     EXPECT_EQ(refusal(s), "");
 }
 
-} // namespace
+} // namespace camera_test
 } // namespace zeta

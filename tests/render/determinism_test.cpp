@@ -11,7 +11,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace determinism_test {
 
 /// Thread counts that split the tiles unevenly (the image has 5 x 4 = 20 tiles of 16 px).
 constexpr int kThreadCounts[] = {1, 2, 3, 7};
@@ -87,5 +87,5 @@ TEST(Determinism, FogSphereAnyThreadCount)
                                 true);
 }
 
-} // namespace
+} // namespace determinism_test
 } // namespace zeta

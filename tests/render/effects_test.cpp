@@ -13,7 +13,7 @@
 #include <numbers>
 
 namespace zeta {
-namespace {
+namespace effects_test {
 
 using openvdb::Vec3d;
 
@@ -458,5 +458,5 @@ TEST(Effects, LitRendersAreIdenticalForAnyThreadCount)
     EXPECT_EQ(one.stats.shadowSamples, three.stats.shadowSamples);
 }
 
-} // namespace
+} // namespace effects_test
 } // namespace zeta

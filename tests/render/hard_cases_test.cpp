@@ -32,7 +32,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace hard_cases_test {
 
 using openvdb::Coord;
 using openvdb::CoordBBox;
@@ -1079,5 +1079,5 @@ TEST(HardCases, SpanEndingExactlyOnASampleMatchesDenseAndClosedForm)
     }
 }
 
-} // namespace
+} // namespace hard_cases_test
 } // namespace zeta

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 namespace zeta::test {
-namespace {
+namespace render_budget_test {
 
 /// The InputError render(grids, job) throws, or "" if it renders.
 std::string
@@ -103,5 +103,5 @@ TEST(RenderBudget, ARayPastTheCapStopsThereAndIsCounted)
     EXPECT_GT(out.stats.samples, std::uint64_t(kMaxRaySamples) / 4);
 }
 
-} // namespace
+} // namespace render_budget_test
 } // namespace zeta::test

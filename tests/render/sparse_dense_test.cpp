@@ -9,7 +9,7 @@
 #include <filesystem>
 
 namespace zeta {
-namespace {
+namespace sparse_dense_test {
 
 /// The agreement the project promises between the sparse and dense paths.
 constexpr double kSparseDenseTolerance = 1e-6;
@@ -133,5 +133,5 @@ INSTANTIATE_TEST_SUITE_P(SharedAssets, RealFile,
                              return n;
                          });
 
-} // namespace
+} // namespace sparse_dense_test
 } // namespace zeta

@@ -11,7 +11,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace blackbody_test {
 
 using openvdb::Vec2d;
 using openvdb::Vec3d;
@@ -284,5 +284,5 @@ TEST(Blackbody, InfiniteTemperature)
     EXPECT_NEAR(luminance(color), 1.0, kLuminanceTolerance);
 }
 
-} // namespace
+} // namespace blackbody_test
 } // namespace zeta

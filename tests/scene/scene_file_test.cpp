@@ -19,7 +19,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace scene_file_test {
 
 using nlohmann::json;
 using openvdb::Vec3d;
@@ -560,5 +560,5 @@ TEST(SceneFile, TransferFunctionValidationNamesThePath)
     EXPECT_EQ(empty.rfind("scene.json: transfer_function.color: ", 0), 0u) << empty;
 }
 
-} // namespace
+} // namespace scene_file_test
 } // namespace zeta

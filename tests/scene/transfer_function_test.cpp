@@ -14,7 +14,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace transfer_function_test {
 
 using openvdb::Vec3d;
 
@@ -302,5 +302,5 @@ TEST(TransferFunction, ParaViewRefusesABadExtinctionScale)
     }
 }
 
-} // namespace
+} // namespace transfer_function_test
 } // namespace zeta

@@ -18,7 +18,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace density_volume_test {
 
 using openvdb::Coord;
 using openvdb::CoordBBox;
@@ -490,5 +490,5 @@ TEST(GridCatalog, LoadBySelectorLabelsVolumeWithFileAndSelector)
     EXPECT_EQ(v.maxValue(), 0.9f);
 }
 
-} // namespace
+} // namespace density_volume_test
 } // namespace zeta

@@ -17,7 +17,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace leaf_bricks_test {
 
 using openvdb::Coord;
 using openvdb::CoordBBox;
@@ -210,5 +210,5 @@ TEST(LazyVoxelCache, ThreadsFillingTogetherSeeTheSameValues)
     EXPECT_EQ(totalWork.load(), 3 * box.volume());
 }
 
-} // namespace
+} // namespace leaf_bricks_test
 } // namespace zeta

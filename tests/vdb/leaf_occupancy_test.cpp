@@ -12,7 +12,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace leaf_occupancy_test {
 
 using Ray = openvdb::math::Ray<double>;
 using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::FloatGrid>;
@@ -97,5 +97,5 @@ TEST(LeafOccupancy, RefusesABoxTooLargeForItsBitmap)
     EXPECT_FALSE(LeafOccupancy(grid->tree(), openvdb::CoordBBox()).valid());
 }
 
-} // namespace
+} // namespace leaf_occupancy_test
 } // namespace zeta

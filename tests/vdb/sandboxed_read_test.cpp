@@ -24,7 +24,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace sandboxed_read_test {
 
 // Whether ASan's allocator serves this test: gcc says so with a macro, clang with a feature.
 #if defined(__SANITIZE_ADDRESS__)
@@ -162,5 +162,5 @@ TEST(SandboxedRead, ReadsBetweenParallelRendersAllComplete)
     }
 }
 
-} // namespace
+} // namespace sandboxed_read_test
 } // namespace zeta

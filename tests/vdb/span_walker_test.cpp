@@ -18,7 +18,7 @@
 #include <vector>
 
 namespace zeta {
-namespace {
+namespace span_walker_test {
 
 using openvdb::Coord;
 using openvdb::CoordBBox;
@@ -571,5 +571,5 @@ TEST(SpanWalker, RandomRaysThroughIslandsWithNonUnitDirections)
     EXPECT_GT(nearestSeen, 0);
 }
 
-} // namespace
+} // namespace span_walker_test
 } // namespace zeta

@@ -22,7 +22,7 @@
 #include <string>
 
 namespace zeta {
-namespace {
+namespace vdb_render_parity_test {
 
 using openvdb::Vec3d;
 
@@ -586,5 +586,5 @@ TEST(VdbRenderOptions, BadValuesNameTheirOption)
     expectNamed(a, "", "--far");
 }
 
-} // namespace
+} // namespace vdb_render_parity_test
 } // namespace zeta
