@@ -47,11 +47,14 @@ if(ZETA_SANITIZE)
     add_compile_options(-g1)
   endif()
   add_link_options(-fsanitize=${ZETA_SANITIZE})
-  # -O1, as the sanitizers' and libFuzzer's documentation build: the checks, not the
-  # optimizer, bound a sanitized run's speed, and -O2's inlining took a quarter more of the
-  # build (a kernel file: 122 s of CPU at -O2, 94 s at -O1). Added last, it overrides the
-  # build type's level.
-  add_compile_options(-O1)
+  # ASan and UBSan at -O1, as their and libFuzzer's documentation build: the checks bound the
+  # run's speed, and -O2's inlining took half again as long to build (a fresh clone's ASan
+  # build: 1,967 s of CPU at -O2, 1,149 s at -O1 with the unity build). Not TSan: it checks
+  # every memory access, and -O1 leaves more of them; its threaded suite took 270 s at -O1,
+  # 86 s at -O2. Added last, -O1 overrides the build type's level.
+  if(NOT ZETA_SANITIZE STREQUAL "thread")
+    add_compile_options(-O1)
+  endif()
 endif()
 # How many times longer the tests' time bounds (hang checks, ctest's timeouts) are: the
 # sanitizers' checks make everything several times slower, TSan's most.

@@ -32,10 +32,10 @@ if [ -z "$sanitize" ]; then
   exit
 fi
 
-# Optimized (-O1, CMakeLists.txt) with debug lines, so the sanitized suite stays within CI's
-# time; clang, which builds the sanitized kernels several times faster than g++. The ASan
-# build is the one tools/fuzz.sh fuzzes with (ZETA_FUZZ: the harnesses and coverage), so CI
-# builds it once.
+# Optimized (ASan -O1, TSan -O2: CMakeLists.txt) with debug lines, so the sanitized suites stay
+# within CI's time; clang, which builds the sanitized kernels several times faster than g++.
+# The ASan build is the one tools/fuzz.sh fuzzes with (ZETA_FUZZ: the harnesses and coverage),
+# so CI builds it once.
 fuzz=OFF
 [ "$build" = build-asan ] && fuzz=ON
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" $(generator "$build") -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUILD_TESTING=ON \

@@ -3,6 +3,7 @@
 /// checked against its range, each message naming the option as the CLI spells it.
 
 #include "core/format.h"
+#include "core/vector_checks.h"
 #include "zeta/error.h"
 #include "zeta/image_parts.h"
 #include "zeta/limits.h"
@@ -13,16 +14,6 @@
 #include <string>
 
 namespace zeta {
-
-namespace {
-
-bool
-finite(const openvdb::Vec3d& v)
-{
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-} // namespace
 
 void
 validate(const RenderSettings& s)
@@ -36,7 +27,7 @@ validate(const RenderSettings& s)
     if (!(s.shadowStepVoxels > 0.0) || !std::isfinite(s.shadowStepVoxels)) {
         fail("--shadow-step " + str(s.shadowStepVoxels) + ": must be > 0");
     }
-    if (!finite(s.background)) fail("--background " + str(s.background) + ": must be finite");
+    if (!isFinite(s.background)) fail("--background " + str(s.background) + ": must be finite");
     if (!(s.minTransmittance >= 0.0 && s.minTransmittance < 1.0)) {
         fail("--min-transmittance " + str(s.minTransmittance) + ": must be in [0, 1)");
     }
@@ -63,9 +54,9 @@ validate(const RenderSettings& s)
     if (c.orthoWidth && !(*c.orthoWidth > 0.0 && std::isfinite(*c.orthoWidth))) {
         fail("--ortho " + str(*c.orthoWidth) + ": must be > 0");
     }
-    if (c.eye && !finite(*c.eye)) fail("--eye " + str(*c.eye) + ": must be finite");
-    if (c.lookat && !finite(*c.lookat)) fail("--lookat " + str(*c.lookat) + ": must be finite");
-    if (!finite(c.up) || !(c.up.length() > 0.0)) fail("--up " + str(c.up) + ": must be a non-zero vector");
+    if (c.eye && !isFinite(*c.eye)) fail("--eye " + str(*c.eye) + ": must be finite");
+    if (c.lookat && !isFinite(*c.lookat)) fail("--lookat " + str(*c.lookat) + ": must be finite");
+    if (!isFinite(c.up) || !(c.up.length() > 0.0)) fail("--up " + str(c.up) + ": must be a non-zero vector");
 }
 
 } // namespace zeta

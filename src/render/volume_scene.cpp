@@ -1,6 +1,7 @@
 #include "render/volume_scene.h"
 
 #include "core/format.h"
+#include "core/vector_checks.h"
 #include "vdb/grid_catalog.h"
 #include "zeta/error.h"
 
@@ -10,15 +11,6 @@
 namespace zeta {
 
 namespace {
-
-bool
-finiteNonNegative(const openvdb::Vec3d& v)
-{
-    for (int c = 0; c < 3; ++c) {
-        if (!(v[c] >= 0.0) || !std::isfinite(v[c])) return false;
-    }
-    return true;
-}
 
 bool
 positive(const openvdb::Vec3d& v)
@@ -172,12 +164,12 @@ VolumeScene::validate() const
 {
     auto fail = [](const std::string& what) { throw InputError(what); };
     const Medium& m = medium;
-    if (!finiteNonNegative(m.sigmaA)) fail("medium absorption " + str(m.sigmaA) + ": must be finite and >= 0");
-    if (!finiteNonNegative(m.sigmaS)) fail("medium scattering " + str(m.sigmaS) + ": must be finite and >= 0");
+    if (!isFiniteNonNegative(m.sigmaA)) fail("medium absorption " + str(m.sigmaA) + ": must be finite and >= 0");
+    if (!isFiniteNonNegative(m.sigmaS)) fail("medium scattering " + str(m.sigmaS) + ": must be finite and >= 0");
     if (!(m.densityScale >= 0.0) || !std::isfinite(m.densityScale)) fail("medium density scale: must be finite and >= 0");
     if (!std::isfinite(m.source.sum())) fail("medium source " + str(m.source) + ": must be finite");
     if (!(m.emissionScale >= 0.0) || !std::isfinite(m.emissionScale)) fail("medium emission scale: must be finite and >= 0");
-    if (!finiteNonNegative(m.emissionColor)) fail("medium emission colour " + str(m.emissionColor) + ": must be >= 0");
+    if (!isFiniteNonNegative(m.emissionColor)) fail("medium emission colour " + str(m.emissionColor) + ": must be >= 0");
     if (!(std::abs(m.anisotropy) < 1.0)) fail("medium anisotropy: must be in (-1, 1)");
     if (m.blackbody) {
         const BlackbodyMapping& bb = *m.blackbody;
@@ -189,11 +181,11 @@ VolumeScene::validate() const
     if (fieldRole == FieldRole::Temperature && !m.blackbody) {
         fail(field->label() + ": a temperature grid needs the medium's blackbody mapping");
     }
-    if (!finiteNonNegative(ambient)) fail("ambient " + str(ambient) + ": must be finite and >= 0");
+    if (!isFiniteNonNegative(ambient)) fail("ambient " + str(ambient) + ": must be finite and >= 0");
     for (std::size_t i = 0; i < lights.size(); ++i) {
         const Light& l = lights[i];
         const std::string name = "lights[" + std::to_string(i) + "]";
-        if (!finiteNonNegative(l.color)) fail(name + " colour " + str(l.color) + ": must be finite and >= 0");
+        if (!isFiniteNonNegative(l.color)) fail(name + " colour " + str(l.color) + ": must be finite and >= 0");
         if (!(l.intensity >= 0.0) || !std::isfinite(l.intensity)) fail(name + " intensity: must be finite and >= 0");
         if (l.type == Light::Type::Directional && !(l.direction.length() > 0.0 && std::isfinite(l.direction.sum()))) {
             fail(name + " direction " + str(l.direction) + ": must be a finite, non-zero vector");

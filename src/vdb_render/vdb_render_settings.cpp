@@ -3,6 +3,7 @@
 /// where vdb_render would render NaN, loop forever or silently ignore them.
 
 #include "core/format.h"
+#include "core/vector_checks.h"
 #include "zeta/error.h"
 #include "zeta/image_parts.h"
 #include "zeta/limits.h"
@@ -16,24 +17,6 @@
 
 namespace zeta {
 
-namespace {
-
-using openvdb::Vec3d;
-
-bool
-finite(const Vec3d& v)
-{
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-bool
-nonNegative(const Vec3d& v)
-{
-    return v[0] >= 0.0 && v[1] >= 0.0 && v[2] >= 0.0;
-}
-
-} // namespace
-
 void
 validate(const VdbRenderSettings& s)
 {
@@ -41,10 +24,8 @@ validate(const VdbRenderSettings& s)
     auto positive = [&](const char* option, double v) {
         if (!(v > 0.0) || !std::isfinite(v)) fail(std::string(option) + " " + str(v) + ": must be > 0");
     };
-    if (!finite(s.absorb) || !nonNegative(s.absorb)) fail("--absorb " + str(s.absorb) + ": must be finite and >= 0");
-    if (!finite(s.scatter) || !nonNegative(s.scatter)) {
-        fail("--scatter " + str(s.scatter) + ": must be finite and >= 0");
-    }
+    if (!isFiniteNonNegative(s.absorb)) fail("--absorb " + str(s.absorb) + ": must be finite and >= 0");
+    if (!isFiniteNonNegative(s.scatter)) fail("--scatter " + str(s.scatter) + ": must be finite and >= 0");
     for (int c = 0; c < 3; ++c) {
         // The albedo σs/(σa + σs) is 0/0 there: vdb_render renders NaN.
         if (s.absorb[c] + s.scatter[c] == 0.0) {
@@ -52,21 +33,19 @@ validate(const VdbRenderSettings& s)
                  ": absorb + scatter must be > 0 in every channel");
         }
     }
-    if (!finite(s.lightDir) || s.lightDir.lengthSqr() == 0.0) {
+    if (!isFinite(s.lightDir) || s.lightDir.lengthSqr() == 0.0) {
         fail("--light " + str(s.lightDir) + ": the direction must be a finite non-zero vector");
     }
-    if (!finite(s.lightColor) || !nonNegative(s.lightColor)) {
-        fail("--light colour " + str(s.lightColor) + ": must be finite and >= 0");
-    }
+    if (!isFiniteNonNegative(s.lightColor)) fail("--light colour " + str(s.lightColor) + ": must be finite and >= 0");
     if (!(s.gain >= 0.0) || !std::isfinite(s.gain)) fail("--gain " + str(s.gain) + ": must be finite and >= 0");
     if (!(s.cutoff >= 0.0) || !std::isfinite(s.cutoff)) fail("--cutoff " + str(s.cutoff) + ": must be finite and >= 0");
     positive("--step", s.step);
     positive("--shadowstep", s.shadowStep);
-    if (!finite(s.translate)) fail("--translate " + str(s.translate) + ": must be finite");
+    if (!isFinite(s.translate)) fail("--translate " + str(s.translate) + ": must be finite");
     if (s.rotate && s.lookat) fail("--lookat and --rotate: give one or the other, as in vdb_render");
-    if (s.rotate && !finite(*s.rotate)) fail("--rotate " + str(*s.rotate) + ": must be finite");
-    if (s.lookat && !finite(*s.lookat)) fail("--lookat " + str(*s.lookat) + ": must be finite");
-    if (!finite(s.up) || s.up.lengthSqr() == 0.0) fail("--up " + str(s.up) + ": must be a non-zero vector");
+    if (s.rotate && !isFinite(*s.rotate)) fail("--rotate " + str(*s.rotate) + ": must be finite");
+    if (s.lookat && !isFinite(*s.lookat)) fail("--lookat " + str(*s.lookat) + ": must be finite");
+    if (!isFinite(s.up) || s.up.lengthSqr() == 0.0) fail("--up " + str(s.up) + ": must be a non-zero vector");
     // vdb_render holds the camera's lengths as float: each must be a positive finite float.
     auto positiveFloat = [&](const char* option, double v) {
         if (!(v > 0.0) || !std::isfinite(float(v)) || !(float(v) > 0.0f)) {

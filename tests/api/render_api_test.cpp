@@ -72,11 +72,7 @@ TEST(RenderApi, VdbRenderModelFromMemoryMatchesTheDirectCall)
 {
     initOpenVdb();
     auto grid = fogSphere(10.0f, openvdb::Vec3f(0.0f), 0.5f);
-    RenderJob job;
-    job.model = Model::VdbRender;
-    job.vdbRender.width = 40;
-    job.vdbRender.height = 30;
-    job.vdbRender.translate = openvdb::Vec3d(0.0, 0.0, 40.0);
+    const RenderJob job = vdbRenderJob(40, 30, openvdb::Vec3d(0.0, 0.0, 40.0));
     const RenderOutput out = render(VolumeGrids{grid}, job);
     EXPECT_EQ(out.image.rgba, renderVdbRenderModel(*grid, job.vdbRender).rgba);
     EXPECT_GT(out.stats.shadowSamples, 0u);
@@ -167,13 +163,9 @@ TEST(RenderApi, CancelStopsTheVdbRenderModelWithin100Milliseconds)
 {
     initOpenVdb();
     auto grid = fogSphere(30.0f, openvdb::Vec3f(0.0f), 0.5f);
-    RenderJob job;
-    job.model = Model::VdbRender;
-    job.vdbRender.width = 640;
-    job.vdbRender.height = 480;
+    RenderJob job = vdbRenderJob(640, 480, openvdb::Vec3d(0.0, 0.0, 60.0));
     job.vdbRender.step = 0.1;
     job.vdbRender.shadowStep = 0.2;
-    job.vdbRender.translate = openvdb::Vec3d(0.0, 0.0, 60.0);
     const auto elapsed = timeToCancel([&](const RenderControl& c) { render(VolumeGrids{grid}, job, c); });
     EXPECT_LT(elapsed, kCancelBound);
 }

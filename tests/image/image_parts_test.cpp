@@ -128,11 +128,7 @@ TEST(Crop, VdbRenderModelPartsAreTheWholeRendersPixelsBitForBit)
 {
     initOpenVdb();
     auto grid = fogSphere(10.0f, openvdb::Vec3f(0.5f), 0.5f);
-    RenderJob job;
-    job.model = Model::VdbRender;
-    job.vdbRender.width = 61;
-    job.vdbRender.height = 45;
-    job.vdbRender.translate = openvdb::Vec3d(5.0, 3.0, 30.0);
+    const RenderJob job = vdbRenderJob(61, 45, openvdb::Vec3d(5.0, 3.0, 30.0));
     const RenderOutput whole = render(VolumeGrids{grid}, job);
     int k = 0;
     for (const auto& tiling : tilings(61, 45)) {

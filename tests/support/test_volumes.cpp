@@ -99,6 +99,17 @@ smallSettings(int width, int height)
     return s;
 }
 
+RenderJob
+vdbRenderJob(int width, int height, const openvdb::Vec3d& translate)
+{
+    RenderJob job;
+    job.model = Model::VdbRender;
+    job.vdbRender.width = width;
+    job.vdbRender.height = height;
+    job.vdbRender.translate = translate;
+    return job;
+}
+
 void
 writeVdb(const std::string& path, const openvdb::GridPtrVec& grids)
 {

@@ -4,6 +4,7 @@
 
 #include "support/emission_absorption.h"
 #include "vdb/density_volume.h"
+#include "zeta/render_job.h"
 
 #include <openvdb/openvdb.h>
 
@@ -32,6 +33,10 @@ DensityVolume volumeOf(openvdb::FloatGrid::Ptr grid, const std::string& label = 
 
 /// Settings for a small image, every thread, a camera on +z looking at the volume.
 EaSettings smallSettings(int width = 64, int height = 48);
+
+/// A job for the vdb_render model: an image of @a width x @a height, the camera at
+/// @a translate (world units) and the model's other defaults.
+RenderJob vdbRenderJob(int width, int height, const openvdb::Vec3d& translate);
 
 /// Write @a grids to @a path as a .vdb file.
 void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids);

@@ -386,12 +386,11 @@ TEST(VdbRenderQuirks, EmptyGridRendersTransparent)
     EXPECT_EQ(stats.raysHit, 0u);
 }
 
-TEST(VdbRenderModel, SameImageForAnyThreadCount)
+/// The smoke under @a s renders the same on one thread and on kThreads, and is not empty.
+void
+expectSameImageForAnyThreadCount(VdbRenderSettings s)
 {
     const auto grid = readFloatGrid(smokePath());
-    VdbRenderSettings s;
-    s.width = 64;
-    s.height = 48;
     s.translate = Vec3d(0.0, 40.0, 200.0);
     s.threads = 1;
     const Image one = renderVdbRenderModel(*grid, s);
@@ -399,6 +398,14 @@ TEST(VdbRenderModel, SameImageForAnyThreadCount)
     const Image two = renderVdbRenderModel(*grid, s);
     EXPECT_EQ(compareImages(one, two).maxAbs, 0.0);
     EXPECT_GT(channelMean(one, 3), kMinMeanAlpha);
+}
+
+TEST(VdbRenderModel, SameImageForAnyThreadCount)
+{
+    VdbRenderSettings s;
+    s.width = 64;
+    s.height = 48;
+    expectSameImageForAnyThreadCount(s);
 }
 
 TEST(VdbRenderModel, NodesWithoutOneActiveValueRenderTransparent)
@@ -456,18 +463,11 @@ TEST(VdbRenderModel, ShadowCacheIsCloseToExactShadowsAndItsCoarserLatticeCastsFe
 
 TEST(VdbRenderModel, ShadowCacheGivesTheSameImageForAnyThreadCount)
 {
-    const auto grid = readFloatGrid(smokePath());
     VdbRenderSettings s;
     s.width = 96;
     s.height = 72;
-    s.translate = Vec3d(0.0, 40.0, 200.0);
     s.shadowCache = true;
-    s.threads = 1;
-    const Image one = renderVdbRenderModel(*grid, s);
-    s.threads = kThreads;
-    const Image two = renderVdbRenderModel(*grid, s);
-    EXPECT_EQ(compareImages(one, two).maxAbs, 0.0);
-    EXPECT_GT(channelMean(one, 3), kMinMeanAlpha);
+    expectSameImageForAnyThreadCount(s);
 }
 
 TEST(VdbRenderModel, RefusesAnAimItCannotTake)
