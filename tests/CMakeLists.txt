@@ -12,10 +12,12 @@ set(zeta_threaded_library_tests
   api/render_api_test.cpp
   api/frame_sequence_test.cpp
 )
+# The longest first (ctest starts them in this order): the kill-and-resume sequence, the
+# corruption sweep, the farm recipes.
 set(zeta_threaded_cli_tests
-  cli/scene_cli_test.cpp
-  cli/pipeline_cli_test.cpp
   cli/interrupt_cli_test.cpp
+  cli/pipeline_cli_test.cpp
+  cli/scene_cli_test.cpp
 )
 if(ZETA_SANITIZE STREQUAL "thread")
   set(zeta_library_tests ${zeta_threaded_library_tests})
@@ -51,12 +53,12 @@ else()
     api/frame_sequence_test.cpp
   )
   set(zeta_cli_tests
+    cli/interrupt_cli_test.cpp
+    cli/corruption_cli_test.cpp
+    cli/pipeline_cli_test.cpp
     cli/cli_test.cpp
     cli/scene_cli_test.cpp
     cli/convert_cli_test.cpp
-    cli/pipeline_cli_test.cpp
-    cli/interrupt_cli_test.cpp
-    cli/corruption_cli_test.cpp
     cli/fuzz_regression_test.cpp
     cli/front_end_cli_test.cpp
   )
@@ -74,18 +76,9 @@ target_compile_options(zeta_test_support PRIVATE ${zeta_test_optimization})
 target_include_directories(zeta_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_test_support PUBLIC zeta_internal GTest::gtest)
 
-# Library tests: in-memory volumes, the renderer called directly.
-add_executable(zeta_tests ${zeta_library_tests})
-target_compile_options(zeta_tests PRIVATE ${zeta_test_optimization})
-target_link_libraries(zeta_tests PRIVATE zeta_cli zeta_test_support GTest::gtest_main)
-zeta_precompile(zeta_tests <gtest/gtest.h>)
-target_compile_definitions(zeta_tests PRIVATE
-  ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
-  ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
-  ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
-
-# CLI tests: the real executable, run as a user would, on files written by the test.
+# CLI tests: the real executable, run as a user would, on files written by the test. Defined
+# first, so that ctest starts them first: the longest tests (the corruption sweep, the
+# kill-and-resume sequence) are theirs, and a fresh clone has no timings to order by.
 add_executable(zeta_cli_tests support/cli_runner.cpp ${zeta_cli_tests})
 target_compile_options(zeta_cli_tests PRIVATE ${zeta_test_optimization})
 target_link_libraries(zeta_cli_tests PRIVATE zeta_test_support GTest::gtest_main)
@@ -98,6 +91,17 @@ target_compile_definitions(zeta_cli_tests PRIVATE
   ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
   ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(zeta_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
+
+# Library tests: in-memory volumes, the renderer called directly.
+add_executable(zeta_tests ${zeta_library_tests})
+target_compile_options(zeta_tests PRIVATE ${zeta_test_optimization})
+target_link_libraries(zeta_tests PRIVATE zeta_cli zeta_test_support GTest::gtest_main)
+zeta_precompile(zeta_tests <gtest/gtest.h>)
+target_compile_definitions(zeta_tests PRIVATE
+  ZETA_TIME_SCALE=${ZETA_TIME_SCALE}
+  ZETA_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets/real"
+  ZETA_REPO_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(zeta_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${zeta_test_timeout})
 
 # The Python module's tests, in pytest under the python3 the module is built for.
 if(ZETA_PYTHON_MODULE_DIR)
