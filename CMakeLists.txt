@@ -48,10 +48,10 @@ if(ZETA_SANITIZE)
   endif()
   add_link_options(-fsanitize=${ZETA_SANITIZE})
   # ASan and UBSan at -O1, as their and libFuzzer's documentation build: the checks bound the
-  # run's speed, and -O2's inlining took half again as long to build (a fresh clone's ASan
-  # build: 1,967 s of CPU at -O2, 1,149 s at -O1 with the unity build). Not TSan: it checks
-  # every memory access, and -O1 leaves more of them; its threaded suite took 270 s at -O1,
-  # 86 s at -O2. Added last, -O1 overrides the build type's level.
+  # run's speed, and -O2's inlining took a quarter more of the build (a kernel file: 122 s of
+  # CPU at -O2, 94 s at -O1). Not TSan: it checks every memory access, and -O1 leaves more of
+  # them (its threaded suite: 270 s at -O1, 213 s at -O2; a determinism test 82 s against
+  # 20 s). Added last, -O1 overrides the build type's level.
   if(NOT ZETA_SANITIZE STREQUAL "thread")
     add_compile_options(-O1)
   endif()

@@ -270,15 +270,11 @@ template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind
 RenderStats
 Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::run(const KernelContext& c)
 {
-    // Why the dense path always accumulates AOVs (writing only the layers asked for): it is
-    // the check on the sparse path, not the one users wait for, and one kernel for both halves
-    // its kernels to compile. The AOVs only read the march, so the image is the same.
-    using DenseKernel = Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, true, Tint>;
     const bool dense = c.denseDensity != nullptr;
     if (c.sampler == SamplerKind::Nearest) {
-        return dense ? DenseKernel::template runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
+        return dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
     }
-    return dense ? DenseKernel::template runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
+    return dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
 }
 
 template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind Lights, bool Constant, bool Aovs,
