@@ -4,6 +4,7 @@
 add_library(zeta_lib SHARED
   vdb/density_volume.cpp
   vdb/grid_catalog.cpp
+  vdb/grid_handover.cpp
   vdb/sandboxed_read.cpp
   vdb/voxel_validation.cpp
   vdb/span_topology.cpp

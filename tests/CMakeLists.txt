@@ -30,6 +30,7 @@ else()
     vdb/leaf_occupancy_test.cpp
     vdb/density_volume_test.cpp
     vdb/sandboxed_read_test.cpp
+    vdb/grid_handover_test.cpp
     integrate/optical_table_test.cpp
     integrate/ray_march_test.cpp
     integrate/convergence_order_test.cpp

@@ -62,32 +62,22 @@ DensityVolume::fromGrid(openvdb::GridBase::Ptr grid, const std::string& label, B
 void
 DensityVolume::prepare(BadVoxelPolicy policy)
 {
-    mBadVoxels = validateVoxels(*mGrid, BadVoxelPolicy::Refuse);
+    GridValues values = scanValues(*mGrid);
+    mBadVoxels = values.bad;
     const bool bad = mBadVoxels.total() > 0 || mBadVoxels.badBackground;
-    if (bad && policy == BadVoxelPolicy::Sanitize) {
-        // Why a copy: the grid may be the caller's, in memory; sanitizing must not change it.
-        mGrid = mGrid->deepCopy();
-        validateVoxels(*mGrid, BadVoxelPolicy::Sanitize);
-    }
     if (bad && policy == BadVoxelPolicy::Refuse) {
         throw InputError(mLabel + ": " + mBadVoxels.describe() +
                          "; density must be finite and non-negative (--sanitize renders them as 0)");
     }
-
-    // Value range and the voxels that carry a value (active, or differing from background).
-    const float background = mGrid->background();
-    mMinValue = mMaxValue = background;
-    mValueVoxels = openvdb::CoordBBox();
-    for (auto iter = mGrid->tree().cbeginValueAll(); iter; ++iter) {
-        const float v = *iter;
-        mMinValue = std::min(mMinValue, v);
-        mMaxValue = std::max(mMaxValue, v);
-        if (iter.isValueOn() || v != background) {
-            openvdb::CoordBBox box;
-            iter.getBoundingBox(box);
-            mValueVoxels.expand(box);
-        }
+    if (bad) {
+        // Why a copy: the grid may be the caller's, in memory; sanitizing must not change it.
+        mGrid = mGrid->deepCopy();
+        validateVoxels(*mGrid, BadVoxelPolicy::Sanitize);
+        values = scanValues(*mGrid);
     }
+    mMinValue = values.minValue;
+    mMaxValue = values.maxValue;
+    mValueVoxels = values.valueVoxels;
 }
 
 openvdb::BBoxd

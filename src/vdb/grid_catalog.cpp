@@ -1,7 +1,11 @@
 #include "vdb/grid_catalog.h"
 
+#include "vdb/grid_handover.h"
 #include "vdb/sandboxed_read.h"
 #include "zeta/error.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <openvdb/io/Stream.h>
 
@@ -88,13 +92,24 @@ setSandboxedReads(bool on)
     initializeOpenVdb();
     std::shared_ptr<SandboxedReader> reader;
     if (on) {
-        reader = std::make_shared<SandboxedReader>([](const std::string& path) -> std::string {
+        reader = std::make_shared<SandboxedReader>([](const std::string& path, int handOver) -> std::string {
+            // Why never freed: the child exits right after; taking the trees apart would
+            // only delay the answer (a tenth of a second on a 400 MB grid).
+            auto* grids = new openvdb::GridPtrVec;
             try {
-                readGridsOrRefuse(path);
-                return "";
+                *grids = readGridsOrRefuse(path);
             } catch (const InputError& e) {
                 return e.what();
             }
+            if (handOver < 0) return "";
+            try {
+                writeHandOver(*grids, handOver);
+            } catch (const std::exception&) {
+                // Not the file's fault (no memory for the copy): an empty hand-over, and
+                // the caller reads the file itself.
+                (void)::ftruncate(handOver, 0);
+            }
+            return "";
         });
     }
     std::lock_guard<std::mutex> lock(gSandboxMutex);
@@ -108,12 +123,20 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
     if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
     if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
 
+    bool handed = false;
     if (const auto reader = sandbox()) {
-        // The child's verdict stands: a file it could not read is not read again here.
-        const std::string refused = reader->read(path);
+        // The child's verdict stands: a file it could not read is not read again here. A
+        // file it read comes back in its hand-over, so it is parsed once.
+        OwnedFd handOver;
+        const std::string refused = reader->read(path, &handOver);
         if (!refused.empty()) throw InputError(refused);
+        struct stat st {};
+        if (handOver && ::fstat(handOver.get(), &st) == 0 && st.st_size > 0) {
+            mGrids = readHandOver(handOver.get());
+            handed = true;
+        }
     }
-    mGrids = readGridsOrRefuse(path);
+    if (!handed) mGrids = readGridsOrRefuse(path);
     std::map<std::string, int> seen;
     for (const auto& g : mGrids) {
         CatalogEntry e;

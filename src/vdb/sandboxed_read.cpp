@@ -4,6 +4,7 @@
 #include <linux/audit.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/syscall.h>
@@ -14,6 +15,7 @@
 #include <csignal>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace zeta {
 
@@ -138,6 +140,58 @@ receiveText(int fd, std::string& text)
     return readExactly(fd, text.data(), length);
 }
 
+/// @brief Send @a size bytes at @a data with the descriptor @a fd attached (none if -1).
+bool
+sendWithFd(int channel, const void* data, std::size_t size, int fd)
+{
+    if (fd < 0) return writeAll(channel, data, size, true);
+    iovec io{const_cast<void*>(data), size};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+    msghdr msg{};
+    msg.msg_iov = &io;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    cmsghdr* c = CMSG_FIRSTHDR(&msg);
+    c->cmsg_level = SOL_SOCKET;
+    c->cmsg_type = SCM_RIGHTS;
+    c->cmsg_len = CMSG_LEN(sizeof(int));
+    std::memcpy(CMSG_DATA(c), &fd, sizeof(int));
+    ssize_t n;
+    do {
+        n = ::sendmsg(channel, &msg, MSG_NOSIGNAL);
+    } while (n < 0 && errno == EINTR);
+    if (n <= 0) return false;
+    return std::size_t(n) == size || writeAll(channel, static_cast<const char*>(data) + n, size - std::size_t(n), true);
+}
+
+/// @brief Read exactly @a size bytes into @a data, and the descriptor sent with them into
+/// @a fd (left as it is if none came).
+bool
+receiveWithFd(int channel, void* data, std::size_t size, OwnedFd& fd)
+{
+    iovec io{data, size};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+    msghdr msg{};
+    msg.msg_iov = &io;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    ssize_t n;
+    do {
+        n = ::recvmsg(channel, &msg, MSG_CMSG_CLOEXEC);
+    } while (n < 0 && errno == EINTR);
+    if (n <= 0) return false;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_RIGHTS && c->cmsg_len == CMSG_LEN(sizeof(int))) {
+            int received = -1;
+            std::memcpy(&received, CMSG_DATA(c), sizeof(int));
+            fd = OwnedFd(received);
+        }
+    }
+    return std::size_t(n) == size || readExactly(channel, static_cast<char*>(data) + n, size - std::size_t(n));
+}
+
 /// How a child's read ended, as the reader process tells it.
 struct Verdict {
     std::int32_t signal = 0;  ///< the signal that killed the child, or 0
@@ -147,8 +201,10 @@ struct Verdict {
 /// @brief Fork a child that runs @a read on @a path with its mappings capped; wait for it.
 /// @param callerChannel the reader process's socket to its caller, which the child closes.
 /// @param reason receives what the child wrote (its Read's message).
+/// @param handOver the memory file the child may write to (-1 if none).
 Verdict
-readInChild(const std::string& path, const SandboxedReader::Read& read, int callerChannel, std::string& reason)
+readInChild(const std::string& path, const SandboxedReader::Read& read, int callerChannel, int handOver,
+            std::string& reason)
 {
     int channel[2];
     // No child to be had: a clean verdict, so the caller reads in-process, unsandboxed.
@@ -169,7 +225,7 @@ readInChild(const std::string& path, const SandboxedReader::Read& read, int call
         capMappings(std::uint32_t(kMaxSandboxedMapping));
         std::string text;
         try {
-            text = read(path);
+            text = read(path, handOver);
         } catch (...) {
             text = path + ": not a readable VDB file (its reader failed)";
         }
@@ -209,8 +265,12 @@ serve(int channel, pid_t caller, const SandboxedReader::Read& read)
     for (;;) {
         if (!receiveText(channel, path)) ::_exit(0);
         reason.clear();
-        const Verdict verdict = readInChild(path, read, channel, reason);
-        if (!writeAll(channel, &verdict, sizeof(verdict), true) || !sendText(channel, reason)) ::_exit(0);
+        // Why a memory file made here, not in the child: the child's mappings are capped,
+        // and the file must outlive it.
+        OwnedFd handOver(::memfd_create("zeta-hand-over", MFD_CLOEXEC));
+        const Verdict verdict = readInChild(path, read, channel, handOver.get(), reason);
+        const int attached = verdict.signal == 0 && verdict.status == 0 ? handOver.get() : -1;
+        if (!sendWithFd(channel, &verdict, sizeof(verdict), attached) || !sendText(channel, reason)) ::_exit(0);
     }
 }
 
@@ -270,21 +330,40 @@ SandboxedReader::running() const
     return mChannel >= 0;
 }
 
+OwnedFd&
+OwnedFd::operator=(OwnedFd&& o) noexcept
+{
+    if (this != &o) {
+        if (mFd >= 0) ::close(mFd);
+        mFd = o.mFd;
+        o.mFd = -1;
+    }
+    return *this;
+}
+
+OwnedFd::~OwnedFd()
+{
+    if (mFd >= 0) ::close(mFd);
+}
+
 std::string
-SandboxedReader::read(const std::string& path)
+SandboxedReader::read(const std::string& path, OwnedFd* handOver)
 {
     std::lock_guard<std::mutex> lock(mMutex);
     if (mChannel < 0) return "";
     Verdict verdict;
     std::string reason;
-    if (!sendText(mChannel, path) || !readExactly(mChannel, &verdict, sizeof(verdict)) ||
+    OwnedFd written;
+    if (!sendText(mChannel, path) || !receiveWithFd(mChannel, &verdict, sizeof(verdict), written) ||
         !receiveText(mChannel, reason)) {
         // The reader process is gone (killed from outside): reads go on unsandboxed.
         ::close(mChannel);
         mChannel = -1;
         return "";
     }
-    return describe(path, verdict, reason);
+    const std::string refused = describe(path, verdict, reason);
+    if (refused.empty() && handOver) *handOver = std::move(written);
+    return refused;
 }
 
 } // namespace zeta

@@ -1,7 +1,8 @@
 #pragma once
 /// @file sandboxed_read.h
-/// @brief Running a file's first read in a throwaway child process, so that a damaged file
-/// which crashes or exhausts OpenVDB's reader is refused instead of taking zeta down.
+/// @brief Running a file's read in a throwaway child process, so that a damaged file which
+/// crashes or exhausts OpenVDB's reader is refused instead of taking zeta down; what the
+/// child read comes back in a memory file.
 
 #include <sys/types.h>
 
@@ -32,12 +33,31 @@ constexpr unsigned long long kMaxSandboxedMapping = 256ull << 20;
 /// it at startup), on a thread that lives as long as it is used: the reader process is killed
 /// when that thread ends. It ignores SIGINT, SIGTERM and SIGHUP, so the caller alone decides
 /// what an interrupt does; it and its children never touch the caller's standard streams.
+/// @brief A file descriptor, closed with this.
+class OwnedFd {
+public:
+    OwnedFd() = default;
+    explicit OwnedFd(int fd) : mFd(fd) {}
+    OwnedFd(OwnedFd&& o) noexcept : mFd(o.mFd) { o.mFd = -1; }
+    OwnedFd& operator=(OwnedFd&& o) noexcept;
+    OwnedFd(const OwnedFd&) = delete;
+    OwnedFd& operator=(const OwnedFd&) = delete;
+    ~OwnedFd();
+
+    int get() const { return mFd; }
+    explicit operator bool() const { return mFd >= 0; }
+
+private:
+    int mFd = -1;
+};
+
 class SandboxedReader {
 public:
     /// Reads @a path; returns "" on success or the one-line reason the file cannot be read
-    /// (the message of the InputError the caller would throw). Runs in the child, so it may
-    /// crash or run out of memory.
-    using Read = std::function<std::string(const std::string& path)>;
+    /// (the message of the InputError the caller would throw). It may write what it read to
+    /// @a handOver, an empty memory file (-1 where none could be made) the caller gets back.
+    /// Runs in the child, so it may crash or run out of memory.
+    using Read = std::function<std::string(const std::string& path, int handOver)>;
 
     /// Fork the reader process, which keeps its own copy of @a read.
     explicit SandboxedReader(Read read);
@@ -54,7 +74,9 @@ public:
     /// (on Linux x86-64 and AArch64, by a seccomp filter; elsewhere without a cap).
     /// Also "" if there is no reader process (none could be forked, or it was killed): the
     /// caller then reads in-process, unsandboxed.
-    std::string read(const std::string& path);
+    /// @param handOver if given, receives the memory file the child wrote (after a clean
+    ///        read; otherwise it is left closed).
+    std::string read(const std::string& path, OwnedFd* handOver = nullptr);
 
     /// Whether the reader process runs (false after a failed fork or once it has gone).
     bool running() const;

@@ -1,6 +1,9 @@
 #include "vdb/span_topology.h"
 
+#include "core/parallel_for.h"
+
 #include <openvdb/tools/Morphology.h>
+#include <tbb/blocked_range.h>
 
 #include <algorithm>
 #include <vector>
@@ -68,6 +71,66 @@ addTileApron(openvdb::BoolTree& mask, MaskAccessor& acc, const openvdb::CoordBBo
     }
 }
 
+/// The boxes of @a nodes' tiles that are inactive and hold a value other than @a background.
+template <typename NodeT>
+std::vector<openvdb::CoordBBox>
+offValueTiles(const std::vector<const NodeT*>& nodes, float background)
+{
+    std::vector<std::vector<openvdb::CoordBBox>> found(nodes.size());
+    parallelFor(tbb::blocked_range<std::size_t>(0, nodes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+            for (auto it = nodes[n]->cbeginValueAll(); it; ++it) {
+                if (it.isValueOn() || *it == background) continue;
+                found[n].push_back(openvdb::CoordBBox::createCube(it.getCoord(), NodeT::ChildNodeType::DIM));
+            }
+        }
+    });
+    std::vector<openvdb::CoordBBox> tiles;
+    for (const auto& f : found) tiles.insert(tiles.end(), f.begin(), f.end());
+    return tiles;
+}
+
+/// @brief Activate in @a mask the inactive values of @a tree that differ from its background:
+/// they are data too. Leaves and internal nodes are searched on all threads.
+void
+addOffValues(openvdb::BoolTree& mask, const openvdb::FloatTree& tree)
+{
+    using Tree = openvdb::FloatTree;
+    using Leaf = Tree::LeafNodeType;
+    using Upper = Tree::RootNodeType::ChildNodeType;
+    using Lower = Upper::ChildNodeType;
+    const float background = tree.background();
+
+    std::vector<const Leaf*> leaves;
+    leaves.reserve(tree.leafCount());
+    tree.getNodes(leaves);
+    std::vector<Leaf::NodeMaskType> off(leaves.size());
+    parallelFor(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+            const float* v = leaves[n]->buffer().data();
+            for (auto it = leaves[n]->getValueMask().beginOff(); it; ++it) {
+                if (v[it.pos()] != background) off[n].setOn(it.pos());
+            }
+        }
+    });
+    for (std::size_t n = 0; n < leaves.size(); ++n) {
+        if (off[n].isOff()) continue;
+        auto* leaf = mask.touchLeaf(leaves[n]->origin());
+        for (auto it = off[n].beginOn(); it; ++it) leaf->setValueOn(it.pos(), true);
+    }
+
+    std::vector<const Lower*> lowers;
+    std::vector<const Upper*> uppers;
+    tree.getNodes(lowers);
+    tree.getNodes(uppers);
+    std::vector<openvdb::CoordBBox> tiles = offValueTiles(lowers, background);
+    for (const auto& box : offValueTiles(uppers, background)) tiles.push_back(box);
+    for (const auto& box : offValueTiles(std::vector<const Tree::RootNodeType*>{&tree.root()}, background)) {
+        tiles.push_back(box);
+    }
+    for (const auto& box : tiles) mask.fill(box, true, true);
+}
+
 } // namespace
 
 SpanTopology::SpanTopology(const openvdb::FloatGrid& density, SamplerKind sampler)
@@ -83,18 +146,7 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
         // Active values, as a boolean topology copy.
         mask->topologyUnion(openvdb::BoolTree(grid->tree(), false, true, openvdb::TopologyCopy()));
 
-        // Inactive values that differ from the background are data too.
-        const float background = grid->background();
-        for (auto iter = grid->tree().cbeginValueOff(); iter; ++iter) {
-            if (*iter == background) continue;
-            if (iter.isVoxelValue()) {
-                mask->setValueOn(iter.getCoord(), true);
-            } else {
-                openvdb::CoordBBox box;
-                iter.getBoundingBox(box);
-                mask->fill(box, true, true);
-            }
-        }
+        addOffValues(*mask, grid->tree());
     }
 
     if (filterRadius(sampler) > 0) {

@@ -11,6 +11,7 @@
 #include "zeta/files.h"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/Count.h>
 
 #include <chrono>
 #include <filesystem>
@@ -34,19 +35,14 @@ template <typename GridT>
 void
 describeScalar(std::ostream& os, const GridT& grid)
 {
-    using ValueT = typename GridT::ValueType;
-    ValueT lo = grid.background(), hi = grid.background();
-    openvdb::Index64 tiles = 0;
-    bool any = false;
-    for (auto it = grid.tree().cbeginValueOn(); it; ++it) {
-        if (!any) lo = hi = *it, any = true;
-        lo = std::min(lo, *it);
-        hi = std::max(hi, *it);
-        if (it.isTileValue()) ++tiles;
+    // OpenVDB's threaded counts: a cloud of tens of millions of voxels costs milliseconds.
+    os << "  active tiles  " << openvdb::tools::countActiveTiles(grid.tree()) << "\n";
+    if (grid.tree().activeVoxelCount() > 0) {
+        const auto range = openvdb::tools::minMax(grid.tree());
+        os << "  value range   " << range.min() << " .. " << range.max() << " (active values)\n";
+    } else {
+        os << "  value range   none (no active values)\n";
     }
-    os << "  active tiles  " << tiles << "\n";
-    if (any) os << "  value range   " << lo << " .. " << hi << " (active values)\n";
-    else os << "  value range   none (no active values)\n";
     os << "  background    " << grid.background() << "\n";
 }
 

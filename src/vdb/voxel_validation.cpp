@@ -1,9 +1,14 @@
 #include "vdb/voxel_validation.h"
 
 #include <openvdb/tools/ChangeBackground.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 namespace zeta {
 
@@ -35,7 +40,131 @@ count(BadVoxelReport& report, Badness b, std::uint64_t voxels, const openvdb::Co
     if (report.examples.size() < kMaxExamples) report.examples.push_back(where);
 }
 
+/// What one part of a grid's values holds; parts merge in order (see merge).
+struct ValuePart {
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    openvdb::CoordBBox box;
+    BadVoxelReport bad;
+
+    /// Add @a later, a part that comes after this one: its examples follow ours.
+    void merge(const ValuePart& later)
+    {
+        lo = std::min(lo, later.lo);
+        hi = std::max(hi, later.hi);
+        box.expand(later.box);
+        bad.nan += later.bad.nan;
+        bad.infinite += later.bad.infinite;
+        bad.negative += later.bad.negative;
+        for (const openvdb::Coord& c : later.bad.examples) {
+            if (bad.examples.size() < kMaxExamples) bad.examples.push_back(c);
+        }
+    }
+};
+
+/// Merge the parts @a scan makes of items [0, n), in parallel, in item order.
+template <typename Scan>
+ValuePart
+reduceParts(std::size_t n, const Scan& scan)
+{
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, n), ValuePart{},
+        [&](const tbb::blocked_range<std::size_t>& r, ValuePart part) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) scan(i, part);
+            return part;
+        },
+        [](ValuePart a, const ValuePart& b) {
+            a.merge(b);
+            return a;
+        });
+}
+
+/// The values of one leaf: its range, the box of its voxels that are active or not
+/// background, and its bad voxels.
+void
+scanLeaf(const openvdb::FloatTree::LeafNodeType& leaf, float background, ValuePart& part)
+{
+    using Leaf = openvdb::FloatTree::LeafNodeType;
+    const float* v = leaf.buffer().data();
+    const auto& on = leaf.getValueMask();
+    int lo[3] = {Leaf::DIM, Leaf::DIM, Leaf::DIM}, hi[3] = {-1, -1, -1};
+    for (openvdb::Index i = 0; i < Leaf::SIZE; ++i) {
+        const float x = v[i];
+        part.lo = std::min(part.lo, x);
+        part.hi = std::max(part.hi, x);
+        // Why one test first: a sound voxel is finite and >= 0, and NaN fails every compare.
+        if (!(x >= 0.0f && x <= std::numeric_limits<float>::max())) {
+            count(part.bad, classify(x), 1, leaf.offsetToGlobalCoord(i));
+        }
+        if (on.isOn(i) || x != background) {
+            const int c[3] = {int(i >> 2 * Leaf::LOG2DIM), int((i >> Leaf::LOG2DIM) & (Leaf::DIM - 1)),
+                              int(i & (Leaf::DIM - 1))};
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], c[a]);
+                hi[a] = std::max(hi[a], c[a]);
+            }
+        }
+    }
+    if (hi[0] >= 0) {
+        const openvdb::Coord o = leaf.origin();
+        part.box.expand(openvdb::CoordBBox(o.offsetBy(lo[0], lo[1], lo[2]), o.offsetBy(hi[0], hi[1], hi[2])));
+    }
+}
+
+/// The tiles of one node (an internal node or the root): values as scanLeaf, each tile
+/// counting the voxels it spans. Inactive tiles holding the background are the background
+/// itself, reported once by the caller, not as the billions of voxels they span.
+template <typename NodeT>
+void
+scanTiles(const NodeT& node, float background, ValuePart& part)
+{
+    const Badness backgroundBadness = classify(background);
+    for (auto it = node.cbeginValueAll(); it; ++it) {
+        const float x = *it;
+        const bool on = it.isValueOn();
+        part.lo = std::min(part.lo, x);
+        part.hi = std::max(part.hi, x);
+        const openvdb::CoordBBox box = openvdb::CoordBBox::createCube(it.getCoord(), NodeT::ChildNodeType::DIM);
+        const Badness b = classify(x);
+        const bool isBackground = !on && b == backgroundBadness && (std::isnan(x) || x == background);
+        if (b != Badness::None && !isBackground) count(part.bad, b, box.volume(), it.getCoord());
+        if (on || x != background) part.box.expand(box);
+    }
+}
+
 } // namespace
+
+GridValues
+scanValues(const openvdb::FloatGrid& grid)
+{
+    using Tree = openvdb::FloatTree;
+    using Upper = Tree::RootNodeType::ChildNodeType;
+    using Lower = Upper::ChildNodeType;
+    const Tree& tree = grid.tree();
+    const float background = grid.background();
+
+    std::vector<const Tree::LeafNodeType*> leaves;
+    std::vector<const Lower*> lowers;
+    std::vector<const Upper*> uppers;
+    leaves.reserve(tree.leafCount());
+    tree.getNodes(leaves);
+    tree.getNodes(lowers);
+    tree.getNodes(uppers);
+
+    ValuePart all = reduceParts(leaves.size(), [&](std::size_t i, ValuePart& p) { scanLeaf(*leaves[i], background, p); });
+    all.merge(reduceParts(lowers.size(), [&](std::size_t i, ValuePart& p) { scanTiles(*lowers[i], background, p); }));
+    all.merge(reduceParts(uppers.size(), [&](std::size_t i, ValuePart& p) { scanTiles(*uppers[i], background, p); }));
+    ValuePart root;
+    scanTiles(tree.root(), background, root);
+    all.merge(root);
+
+    GridValues values;
+    values.minValue = std::min(all.lo, background);
+    values.maxValue = std::max(all.hi, background);
+    values.valueVoxels = all.box;
+    values.bad = std::move(all.bad);
+    values.bad.badBackground = classify(background) != Badness::None;
+    return values;
+}
 
 std::string
 BadVoxelReport::describe() const

@@ -32,4 +32,21 @@ struct BadVoxelReport {
 /// @details With BadVoxelPolicy::Sanitize the bad values are set to zero in place.
 BadVoxelReport validateVoxels(openvdb::FloatGrid& grid, BadVoxelPolicy policy);
 
+/// @brief What a scalar grid holds, found in one pass over every stored value.
+struct GridValues {
+    /// Smallest and largest value anywhere in the grid, background included.
+    float minValue = 0.0f, maxValue = 0.0f;
+    /// Inclusive index box of the voxels and tiles that carry a value: active ones and
+    /// inactive ones whose value differs from the background. Empty if none.
+    openvdb::CoordBBox valueVoxels;
+    /// The NaN, infinite and negative values, as validateVoxels(grid, Refuse) counts them.
+    BadVoxelReport bad;
+};
+
+/// @brief Scan every value of @a grid (leaf voxels, tiles of every level, the background)
+/// on all threads: the leaves and the internal nodes are visited in parallel.
+/// @details The counts and the range do not depend on the number of threads, nor do the
+/// example positions (the first bad values in leaf order, then in tile order).
+GridValues scanValues(const openvdb::FloatGrid& grid);
+
 } // namespace zeta
