@@ -20,10 +20,18 @@ struct RenderStats {
     double seconds = 0.0;          ///< integration wall time (after setup)
     double setupSeconds = 0.0;     ///< span topology / dense copy / table
     int threads = 0;
+    /// Memory of the side structures the render built beside the grid, in bytes.
+    std::uint64_t maskBytes = 0;         ///< the span mask (dilated topology) and its intersector
+    std::uint64_t brickBytes = 0;        ///< leaf bricks filled, with their index
+    std::uint64_t bricksFilled = 0;      ///< bricks filled (those some ray reached)
+    std::uint64_t bricksIndexed = 0;     ///< bricks that could have been filled
+    std::uint64_t denseBytes = 0;        ///< dense copies (--dense)
+    std::uint64_t shadowCacheBytes = 0;  ///< shadow caches (--shadows cache)
     std::string effects;           ///< the effects the kernel computed (EffectSet::describe)
 
     double skippedFraction() const { return boxLength > 0.0 ? 1.0 - spanLength / boxLength : 0.0; }
     double samplesPerSecond() const { return seconds > 0.0 ? double(samples) / seconds : 0.0; }
+    std::uint64_t sideBytes() const { return maskBytes + brickBytes + denseBytes + shadowCacheBytes; }
 
     RenderStats& operator+=(const RenderStats& o)
     {

@@ -143,6 +143,10 @@ printStats(const RenderOutput& r)
               << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
               << "integrate   " << s.seconds << " s on " << s.threads << (s.threads == 1 ? " thread\n" : " threads\n")
               << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
+    const auto mib = [](std::uint64_t b) { return double(b) / double(1 << 20); };
+    std::cout << std::setprecision(1) << "side data   " << mib(s.sideBytes()) << " MiB: span mask " << mib(s.maskBytes)
+              << ", bricks " << mib(s.brickBytes) << " (" << s.bricksFilled << " of " << s.bricksIndexed
+              << " filled), dense " << mib(s.denseBytes) << ", shadow caches " << mib(s.shadowCacheBytes) << "\n";
     if (r.reference) {
         std::cout << std::scientific << std::setprecision(3) << "reference   step " << std::defaultfloat
                   << r.reference->stepVoxels << " voxels (" << (r.reference->converged ? "converged" : "not converged")

@@ -266,6 +266,23 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
     }
 }
 
+/// What the side structures of @a r hold now (the bricks: those the rays filled).
+void
+sideMemoryOf(RenderStats& stats, const FrameResources& r)
+{
+    if (r.topology) stats.maskBytes = r.topology->mask().memUsage();
+    for (const auto* bricks : {r.densityBricks.get(), r.fieldBricks.get()}) {
+        if (!bricks) continue;
+        stats.brickBytes += bricks->memoryBytes();
+        stats.bricksFilled += bricks->filledCount();
+        stats.bricksIndexed += bricks->brickCount();
+    }
+    for (const auto* dense : {r.denseDensity.get(), r.denseField.get()}) {
+        if (dense) stats.denseBytes += dense->voxelCount() * sizeof(float);
+    }
+    for (const auto& cache : r.caches) stats.shadowCacheBytes += cache->blockCount() * LazyVoxelCache::kBlockVoxels * sizeof(float);
+}
+
 /// The kernel of the effect set, run over every pixel.
 RenderStats
 runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
@@ -335,6 +352,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     control.check();  // the kernel skipped its remaining tiles: the image is incomplete
     result.stats.setupSeconds = setupSeconds;
     result.stats.threads = threads;
+    sideMemoryOf(result.stats, resources);
     result.stats.effects = effects.describe(scene);
     result.image.metadata = metadataOf(scene, s, c, result, effects);
     return result;

@@ -1,18 +1,11 @@
 #include "vdb/leaf_bricks.h"
 
-#include "core/parallel_for.h"
-
-#include <tbb/blocked_range.h>
-
 #include <cstring>
 
 namespace zeta {
 
-namespace {
-
-/// Fill the brick of the block at @a origin.
 void
-fillBrick(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, const openvdb::Coord& origin, float* brick)
+LeafBricks::fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, const openvdb::Coord& origin, float* brick)
 {
     constexpr int kLeafDim = LeafBricks::kLeafDim, kBrickDim = LeafBricks::kBrickDim;
     // The brick spans the block and the first layer of its +x, +y, +z neighbours: eight
@@ -41,8 +34,6 @@ fillBrick(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, const ope
     }
 }
 
-} // namespace
-
 LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks)
     : mTree(&tree), mIndex(kNoBrick)
 {
@@ -53,30 +44,25 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* 
     markTiles();
 
     // The bricks: one tile per block at level 1 (an internal node's tile spans one leaf).
-    std::vector<openvdb::Coord> origins;
-    origins.reserve(leaves.size());
+    mOrigins.reserve(leaves.size());
     for (const auto* leaf : leaves) {
-        mIndex.addTile(1, leaf->origin(), std::int32_t(origins.size()), true);
-        origins.push_back(leaf->origin());
+        mIndex.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
+        mOrigins.push_back(leaf->origin());
     }
     if (blocks) {
         openvdb::tree::ValueAccessor<const openvdb::Int32Tree> index(mIndex);
         for (auto leaf = blocks->cbeginLeaf(); leaf; ++leaf) {
             // Blocks already bricked, and uniform ones, need none.
             if (index.getValue(leaf->origin()) != kNoBrick) continue;
-            mIndex.addTile(1, leaf->origin(), std::int32_t(origins.size()), true);
+            mIndex.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
             index.clear();
-            origins.push_back(leaf->origin());
+            mOrigins.push_back(leaf->origin());
         }
     }
-
-    mValues.resize(origins.size() * std::size_t(kBrickVoxels));
-    parallelFor(tbb::blocked_range<std::size_t>(0, origins.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        openvdb::tree::ValueAccessor<const openvdb::FloatTree> acc(tree);
-        for (std::size_t n = r.begin(); n < r.end(); ++n) fillBrick(acc, origins[n], mValues.data() + n * kBrickVoxels);
-    });
+    mValues.reset(new float[mOrigins.size() * std::size_t(kBrickVoxels)]);
+    mState = std::make_unique<std::atomic<std::uint8_t>[]>(mOrigins.size());
+    for (std::size_t n = 0; n < mOrigins.size(); ++n) mState[n].store(kEmpty, std::memory_order_relaxed);
 }
-
 
 std::int32_t
 LeafBricks::uniformCode(float value)

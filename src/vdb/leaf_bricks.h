@@ -7,8 +7,10 @@
 
 #include <openvdb/openvdb.h>
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace zeta {
@@ -17,8 +19,10 @@ namespace zeta {
 /// first layer of its +x, +y and +z neighbours (read through the tree, tiles and background
 /// included).
 /// @details Every trilinear cell [c, c+1) whose lower corner c lies in a leaf then has its
-/// eight corners in that leaf's brick, at fixed offsets. The bricks are a read-only copy
-/// (about 1.4x the leaf values). Tiles get no brick but are marked uniform where every
+/// eight corners in that leaf's brick, at fixed offsets. A brick is filled the first time a
+/// sampler reaches its block (see acquire), so the bricks cost what the rays of an image
+/// reach, not the whole grid (about 1.4x the values of the leaves reached); their storage is
+/// reserved up front but takes memory only where filled. Tiles get no brick but are marked uniform where every
 /// stencil starting in them reads the tile's value alone (all but the blocks on a tile's
 /// +faces that border a leaf or another value), so a sample there reads nothing at all.
 /// The tree itself stays the truth for the remaining cells. Index space throughout.
@@ -34,8 +38,8 @@ public:
     /// Index values at or below this mark uniform blocks: uniformValue(code).
     static constexpr std::int32_t kFirstUniform = -2;
 
-    /// @brief Build the bricks of @a tree's leaves in parallel, and of each leaf of @a blocks
-    /// (a topology in the same index space, e.g. the span mask) where the tree has none.
+    /// @brief Index the bricks of @a tree's leaves, and of each leaf of @a blocks (a topology
+    /// in the same index space, e.g. the span mask) where the tree has none; none is filled yet.
     /// @details Why the extra blocks: the span mask's apron leaves hold no density leaf but
     /// are walked like the rest; bricks there keep their samples off the tree.
     /// The tree must outlive this.
@@ -45,22 +49,54 @@ public:
     /// Leaf block (its origin, a multiple of 8) -> brick number (>= 0), kNoBrick or a uniform
     /// code (<= kFirstUniform); tiles of any level, one level-1 tile per brick.
     const openvdb::Int32Tree& index() const { return mIndex; }
-    const float* brick(std::int32_t n) const { return mValues.data() + std::size_t(n) * kBrickVoxels; }
+    /// @brief Brick @a n, filled now (through @a tree, the calling thread's accessor) if no
+    /// thread has filled it yet; nullptr while another thread is filling it (read the tree
+    /// meanwhile: it holds the same values).
+    const float* acquire(std::int32_t n, openvdb::tree::ValueAccessor<const openvdb::FloatTree>& tree) const
+    {
+        float* b = mValues.get() + std::size_t(n) * kBrickVoxels;
+        std::atomic<std::uint8_t>& state = mState[std::size_t(n)];
+        std::uint8_t s = state.load(std::memory_order_acquire);
+        if (s == kFilled) return b;
+        if (s == kEmpty && state.compare_exchange_strong(s, kFilling, std::memory_order_acquire)) {
+            fill(tree, mOrigins[std::size_t(n)], b);
+            mFilled.fetch_add(1, std::memory_order_relaxed);
+            state.store(kFilled, std::memory_order_release);
+            return b;
+        }
+        return nullptr;
+    }
     float uniformValue(std::int32_t code) const { return mUniformValues[std::size_t(kFirstUniform - code)]; }
-    std::size_t brickCount() const { return mValues.size() / kBrickVoxels; }
-    /// Bytes held by the bricks and their index.
-    std::size_t memoryBytes() const { return mValues.capacity() * sizeof(float) + mIndex.memUsage(); }
+    /// Bricks indexed (leaf blocks that may be filled).
+    std::size_t brickCount() const { return mOrigins.size(); }
+    /// Bricks filled so far.
+    std::size_t filledCount() const { return mFilled.load(std::memory_order_relaxed); }
+    /// Bytes held by the filled bricks and the index.
+    std::size_t memoryBytes() const
+    {
+        return filledCount() * kBrickVoxels * sizeof(float) + mIndex.memUsage() +
+               mOrigins.capacity() * (sizeof(openvdb::Coord) + 1);
+    }
 
     /// Offset in a brick of the voxel at local coordinates (x, y, z), each in [0, 8].
     static constexpr int offset(int x, int y, int z) { return x * kStrideX + y * kStrideY + z; }
 
 private:
+    static constexpr std::uint8_t kEmpty = 0, kFilling = 1, kFilled = 2;
+
     std::int32_t uniformCode(float value);
     void markTiles();
+    /// Copy the brick of the block at @a origin from the tree.
+    static void fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, const openvdb::Coord& origin,
+                     float* brick);
 
     const openvdb::FloatTree* mTree;
     openvdb::Int32Tree mIndex;
-    std::vector<float> mValues;
+    std::vector<openvdb::Coord> mOrigins;  ///< brick number -> its block's origin
+    /// Why not a std::vector: it would zero every brick, taking all their memory at once.
+    std::unique_ptr<float[]> mValues;
+    std::unique_ptr<std::atomic<std::uint8_t>[]> mState;  ///< kEmpty, kFilling or kFilled
+    mutable std::atomic<std::size_t> mFilled{0};
     std::vector<float> mUniformValues;
 };
 
@@ -110,10 +146,11 @@ private:
     /// one to inline into the march.
     [[gnu::noinline]] void treeStencil(const openvdb::Coord& c, float v[8])
     {
-        // No leaf here: the block is one tile or background value. A stencil inside the
-        // block reads it eight times; one that reaches the next block goes through the tree.
+        // No brick here. Without a leaf the block is one tile or background value, and a
+        // stencil inside it reads that eight times; one that reaches the next block, or a
+        // leaf whose brick another thread is filling, goes through the tree.
         const int x = c.x() & kLocalMask, y = c.y() & kLocalMask, z = c.z() & kLocalMask;
-        if (x < kLocalMask && y < kLocalMask && z < kLocalMask) {
+        if (!mLeafBlock && x < kLocalMask && y < kLocalMask && z < kLocalMask) {
             const float t = mTree.getValue(c);
             for (int k = 0; k < 8; ++k) v[k] = t;
             return;
@@ -135,7 +172,8 @@ private:
     {
         mBlock = block;
         const std::int32_t n = mIndex.getValue(block);
-        mBrick = n >= 0 ? mBricks->brick(n) : nullptr;
+        mBrick = n >= 0 ? mBricks->acquire(n, mTree) : nullptr;
+        mLeafBlock = n >= 0;
         mUniformBlock = n <= LeafBricks::kFirstUniform;
         if (mUniformBlock) mUniform = mBricks->uniformValue(n);
     }
@@ -147,6 +185,7 @@ private:
     openvdb::Coord mBlock{1, 1, 1};
     const float* mBrick = nullptr;
     bool mUniformBlock = false;  ///< every stencil starting in the block reads mUniform only
+    bool mLeafBlock = false;     ///< the block has a brick (filled, or being filled by another thread)
     float mUniform = 0.0f;
 };
 

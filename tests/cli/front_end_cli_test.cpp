@@ -243,6 +243,22 @@ TEST_F(FrontEndCli, StatsCountOneThreadInTheSingular)
     EXPECT_TRUE(contains(r.out, "on 1 thread\n")) << r;
 }
 
+TEST_F(FrontEndCli, StatsSayTheSideDataAndHowManyBricksTheRaysFilled)
+{
+    // A close camera sees part of the box: its rays reach some bricks, not all.
+    const RunResult near = render({"--stats", "--eye", "3.5,3.5,30", "--lookat", "3.5,3.5,3.5", "--fov", "2"});
+    expectSuccess(near);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(near.out, m, std::regex("side data   [0-9.]+ MiB: span mask [0-9.]+, bricks [0-9.]+ "
+                                                          "\\(([0-9]+) of ([0-9]+) filled\\), dense 0.0, shadow caches 0.0\n")))
+        << near;
+    EXPECT_GT(std::stoull(m[1]), 0u) << near;
+    EXPECT_LT(std::stoull(m[1]), std::stoull(m[2])) << near;
+    const RunResult dense = render({"--stats", "--dense"});
+    expectSuccess(dense);
+    EXPECT_TRUE(std::regex_search(dense.out, std::regex("bricks 0.0 \\(0 of 0 filled\\), dense "))) << dense;
+}
+
 TEST_F(FrontEndCli, ReferenceStatsSayItsStepAndItsWholeTime)
 {
     const RunResult r = render({"--stats", "--reference"});

@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace zeta {
@@ -147,6 +148,50 @@ TEST(LeafBricks, TrilinearSamplesEqualTheTreeSampler)
         const openvdb::Vec3d p(u(rng), u(rng), u(rng));
         ASSERT_EQ(tree(p), brick(p)) << p;
     }
+}
+
+TEST(LeafBricks, ABrickIsFilledOnlyWhenASamplerFirstReachesItsBlock)
+{
+    test::initOpenVdb();
+    const auto grid = leavesBesideTile(Coord(0));
+    const LeafBricks bricks(grid->tree());
+    EXPECT_EQ(bricks.filledCount(), 0u);
+    const std::size_t empty = bricks.memoryBytes();
+    BrickVoxels voxels(bricks);
+    float v[8];
+    voxels.stencil(Coord(1, 2, 3), v);
+    voxels.stencil(Coord(4, 5, 6), v);  // the same block: no second brick
+    EXPECT_EQ(bricks.filledCount(), 1u);
+    BrickVoxels other(bricks);
+    other.stencil(Coord(2, 2, 2), v);  // another thread's view finds it filled
+    other.stencil(Coord(9, 2, 2), v);
+    EXPECT_EQ(bricks.filledCount(), 2u);
+    EXPECT_EQ(bricks.memoryBytes(), empty + 2 * LeafBricks::kBrickVoxels * sizeof(float));
+}
+
+TEST(LeafBricks, ThreadsFillingBricksAtOnceReadWhatTheTreeHolds)
+{
+    test::initOpenVdb();
+    const auto grid = test::fogSphere(20.0f, openvdb::Vec3f(3.0f, -5.0f, 7.0f));
+    const LeafBricks bricks(grid->tree());
+    std::vector<std::thread> threads;
+    std::atomic<int> mismatches{0};
+    for (int t = 0; t < 4; ++t) {
+        threads.emplace_back([&, t] {
+            TrilinearSampler<TreeVoxels> tree{TreeVoxels(grid->tree())};
+            TrilinearSampler<BrickVoxels> brick{BrickVoxels(bricks)};
+            std::mt19937_64 rng(11);  // every thread the same points, so they race for the same bricks
+            std::uniform_real_distribution<double> u(-30.0, 30.0);
+            for (int n = 0; n < 5000 + t; ++n) {
+                const openvdb::Vec3d p(u(rng), u(rng), u(rng));
+                if (tree(p) != brick(p)) ++mismatches;
+            }
+        });
+    }
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(mismatches.load(), 0);
+    EXPECT_LE(bricks.filledCount(), bricks.brickCount());
+    EXPECT_GT(bricks.filledCount(), 0u);
 }
 
 TEST(LazyVoxelCache, ComputesEachVoxelOnceAndKeepsIt)
