@@ -270,7 +270,7 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
 void
 sideMemoryOf(RenderStats& stats, const FrameResources& r)
 {
-    if (r.topology) stats.maskBytes = r.topology->mask().memUsage();
+    if (r.topology) stats.maskBytes = r.topology->memoryBytes();
     for (const auto* bricks : {r.densityBricks.get(), r.fieldBricks.get()}) {
         if (!bricks) continue;
         stats.brickBytes += bricks->memoryBytes();

@@ -4,7 +4,8 @@
 
 namespace zeta {
 
-LeafOccupancy::LeafOccupancy(const openvdb::FloatTree& tree, const openvdb::CoordBBox& box)
+template <typename TreeT>
+LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
 {
     if (box.empty()) return;
     mMin = openvdb::Coord(box.min().x() >> kLog2Dim, box.min().y() >> kLog2Dim, box.min().z() >> kLog2Dim);
@@ -24,8 +25,10 @@ LeafOccupancy::LeafOccupancy(const openvdb::FloatTree& tree, const openvdb::Coor
         const openvdb::Coord b(o.x() >> kLog2Dim, o.y() >> kLog2Dim, o.z() >> kLog2Dim);
         if (inside(b)) set(b);
     }
-    for (auto it = tree.cbeginValueOn(); it; ++it) {
-        if (!it.isTileValue()) continue;
+    // Tiles only: the iterator stops above the leaves, which are set above.
+    auto it = tree.cbeginValueOn();
+    it.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 1);
+    for (; it; ++it) {
         openvdb::CoordBBox tile;
         it.getBoundingBox(tile);
         // The tile's blocks inside the box.
@@ -41,5 +44,8 @@ LeafOccupancy::LeafOccupancy(const openvdb::FloatTree& tree, const openvdb::Coor
         }
     }
 }
+
+template LeafOccupancy::LeafOccupancy(const openvdb::FloatTree&, const openvdb::CoordBBox&);
+template LeafOccupancy::LeafOccupancy(const openvdb::BoolTree&, const openvdb::CoordBBox&);
 
 } // namespace zeta

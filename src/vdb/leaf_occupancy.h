@@ -24,10 +24,13 @@ public:
     static constexpr std::uint64_t kMaxBlocks = std::uint64_t(1) << 27;
 
     /// The blocks of @a tree inside @a box (index space). valid() is false when the box is
-    /// empty or holds more than kMaxBlocks blocks.
-    LeafOccupancy(const openvdb::FloatTree& tree, const openvdb::CoordBBox& box);
+    /// empty or holds more than kMaxBlocks blocks. TreeT: a float tree or a boolean mask.
+    template <typename TreeT>
+    LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box);
 
     bool valid() const { return !mBits.empty(); }
+    /// Bytes of the bitmap.
+    std::size_t memoryBytes() const { return mBits.capacity() * sizeof(std::uint64_t); }
 
     /// Whether the block holding index coordinate @a ijk is set; false outside the box.
     bool occupied(const openvdb::Coord& ijk) const

@@ -173,7 +173,16 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
     // Why a unit transform: the walk runs on index rays, and VolumeRayIntersector refuses
     // non-uniform voxels only because of world rays, which zeta never gives it.
     mMask->setTransform(openvdb::math::Transform::createLinearTransform(1.0));
-    if (!mMask->tree().empty()) mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
+    if (!mMask->tree().empty()) {
+        mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
+        mOccupancy.emplace(mMask->tree(), mIntersector->bbox());
+    }
+}
+
+std::size_t
+SpanTopology::memoryBytes() const
+{
+    return mMask->memUsage() + (mOccupancy ? mOccupancy->memoryBytes() : 0) + (mIntersector ? sizeof(Intersector) : 0);
 }
 
 } // namespace zeta

@@ -3,11 +3,13 @@
 /// @brief The leaf-level skip structure a ray walks: where a sampler can read non-background.
 
 #include "core/convention.h"
+#include "vdb/leaf_occupancy.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/RayIntersector.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace zeta {
@@ -36,11 +38,17 @@ public:
     const openvdb::BoolGrid& mask() const { return *mMask; }
     /// The intersector every thread copies (copies share the mask; they must not outlive it).
     const Intersector& prototype() const { return *mIntersector; }
+    /// The mask's leaf blocks as a bitmap over the intersector's box, for walks that test a
+    /// bit instead of probing the tree; nullptr where the box is too large for one.
+    const LeafOccupancy* occupancy() const { return mOccupancy && mOccupancy->valid() ? &*mOccupancy : nullptr; }
+    /// Bytes of the mask, its bitmap and the intersector.
+    std::size_t memoryBytes() const;
 
 private:
     SamplerKind mSampler;
     openvdb::BoolGrid::Ptr mMask;
     std::unique_ptr<Intersector> mIntersector;
+    std::optional<LeafOccupancy> mOccupancy;
 };
 
 } // namespace zeta

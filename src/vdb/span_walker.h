@@ -6,6 +6,7 @@
 #include "vdb/span_topology.h"
 
 #include <optional>
+#include <vector>
 
 namespace zeta {
 
@@ -23,7 +24,7 @@ public:
     static constexpr double kSpanPaddingVoxels = 1e-6;
 
     explicit SpanWalker(const SpanTopology& topology)
-        : mShift(spanWalkShift(topology.sampler()))
+        : mShift(spanWalkShift(topology.sampler())), mOccupancy(topology.occupancy())
     {
         if (!topology.empty()) mIntersector.emplace(topology.prototype());
     }
@@ -42,8 +43,16 @@ public:
         for (int a = 0; a < 3; ++a) {
             if (d[a] == 0.0) d[a] = 0.0;
         }
-        const SpanTopology::Ray ray(origin + openvdb::Vec3d(mShift), d, 0.0, tMax);
-        mActive = mIntersector->setIndexRay(ray);
+        SpanTopology::Ray ray(origin + openvdb::Vec3d(mShift), d, 0.0, tMax);
+        if (!mOccupancy) {
+            mActive = mIntersector->setIndexRay(ray);
+            return;
+        }
+        // What setIndexRay does (the clip), then the intersector's spans from the bitmap.
+        mNext = 0;
+        mHits.clear();
+        if (ray.clip(mIntersector->bbox())) mOccupancy->hits(ray, mHits);
+        mActive = !mHits.empty();
     }
 
     /// The next span, or nothing when the ray has no more.
@@ -51,7 +60,14 @@ public:
     {
         while (mActive) {
             double t0, t1;
-            if (!mIntersector->march(t0, t1)) {
+            if (mOccupancy) {
+                if (mNext == mHits.size()) {
+                    mActive = false;
+                    break;
+                }
+                t0 = mHits[mNext].t0;
+                t1 = mHits[mNext++].t1;
+            } else if (!mIntersector->march(t0, t1)) {
                 mActive = false;
                 break;
             }
@@ -66,6 +82,10 @@ private:
     double mTMax = 0.0, mPad = 0.0;
     bool mActive = false;
     std::optional<SpanTopology::Intersector> mIntersector;
+    /// Where the topology has a bitmap: the ray's spans, found at start, and the next one.
+    const LeafOccupancy* mOccupancy;
+    std::vector<SpanTopology::Ray::TimeSpan> mHits;
+    std::size_t mNext = 0;
 };
 
 } // namespace zeta

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -203,6 +204,52 @@ checkAxisRays(const Walkable& w, const Vec3d& through, double centre, double ext
         }
     }
     return seen;
+}
+
+TEST(SpanWalker, TheBitmapWalkGivesTheIntersectorsSpans)
+{
+    test::initOpenVdb();
+    // Blobs with gaps between them, leaves and tiles, so rays cross several spans.
+    auto grid = test::fogSphere(12.0f, openvdb::Vec3f(0.0f));
+    grid->tree().merge(test::fogSphere(9.0f, openvdb::Vec3f(40.0f, 3.0f, -5.0f))->tree());
+    grid->tree().addTile(1, Coord(-48, 0, 0), 0.5f, true);
+    grid->tree().addTile(2, Coord(128, 0, 0), 0.25f, true);
+    for (const SamplerKind kind : {SamplerKind::Nearest, SamplerKind::Trilinear}) {
+        const SpanTopology topology(*grid, kind);
+        ASSERT_NE(topology.occupancy(), nullptr) << name(kind);
+        SpanWalker walker(topology);
+        SpanTopology::Intersector intersector(topology.prototype());
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        int spans = 0;
+        for (int n = 0; n < 2000; ++n) {
+            // From outside the blobs towards a point among them.
+            const Vec3d origin = Vec3d(20.0, 0.0, 0.0) + Vec3d(u(rng), u(rng), u(rng)).unitSafe() * 150.0;
+            const Vec3d target(u(rng) * 50.0 + 10.0, u(rng) * 15.0, u(rng) * 15.0);
+            const Vec3d dir = (target - origin).unitSafe();
+            const double tMax = 400.0;
+            walker.start(origin, dir, tMax);
+            const SpanTopology::Ray ray(origin + Vec3d(spanWalkShift(kind)), dir, 0.0, tMax);
+            std::vector<Span> expected;
+            if (intersector.setIndexRay(ray)) {
+                double t0, t1;
+                while (intersector.march(t0, t1)) {
+                    const double pad = SpanWalker::kSpanPaddingVoxels;
+                    const double a = std::max(0.0, t0 - pad), b = std::min(tMax, t1 + pad);
+                    if (b > a) expected.push_back(Span{a, b});
+                }
+            }
+            std::vector<Span> got;
+            while (const auto s = walker.next()) got.push_back(*s);
+            ASSERT_EQ(got.size(), expected.size()) << name(kind) << " ray " << n;
+            for (std::size_t k = 0; k < got.size(); ++k) {
+                EXPECT_NEAR(got[k].t0, expected[k].t0, 1e-9) << name(kind) << " ray " << n << " span " << k;
+                EXPECT_NEAR(got[k].t1, expected[k].t1, 1e-9) << name(kind) << " ray " << n << " span " << k;
+            }
+            spans += int(got.size());
+        }
+        EXPECT_GT(spans, 1000) << name(kind) << ": the rays should cross the volume";
+    }
 }
 
 TEST(SpanWalker, SingleVoxelAxisRaysBothDirections)
