@@ -11,6 +11,7 @@
 # disagreement is printed loudly, the row is FAILED and the script exits 1 at the end.
 #
 # Sections (scenes from ../shared/assets/real/):
+#   read         zeta info against vdb_print -l (smoke1.vdb; the large cloud in its section)
 #   vdb_render   vdb_render against zeta --model vdb_render (exact shadows, and the shadow
 #                cache, whose error against exact shadows is reported): smoke1.vdb 640x480,
 #                usd_density_heat.vdb (n/a: its voxels are not cubes, which vdb_render refuses),
@@ -49,7 +50,7 @@ assets=../shared/assets/real
 cache=build/bench-cache
 results=bench/results.md
 quick=${BENCH_QUICK:-0}
-only=${BENCH_ONLY:-vdb_render ea threads sparse cloud micro}
+only=${BENCH_ONLY:-read vdb_render ea threads sparse cloud micro}
 cloud_runs=${BENCH_CLOUD_RUNS:-$runs}
 cloud_vdb_runs=${BENCH_CLOUD_VDB_RENDER_RUNS:-1}
 timeout_s=${BENCH_TIMEOUT:-600}
@@ -78,14 +79,14 @@ check_usage() {
   [[ $timeout_s =~ ^[1-9][0-9]*$ ]] || die "BENCH_TIMEOUT must be a positive integer, got '$timeout_s'"
   local s
   for s in $only; do
-    case $s in vdb_render | ea | threads | sparse | cloud | micro) ;; *) die "BENCH_ONLY: unknown section '$s'" ;; esac
+    case $s in read | vdb_render | ea | threads | sparse | cloud | micro) ;; *) die "BENCH_ONLY: unknown section '$s'" ;; esac
   done
 }
 
 require_tools() {
   tools/setup.sh
   local t
-  for t in vdb_render /usr/bin/time python3 timeout; do
+  for t in vdb_render vdb_print /usr/bin/time python3 timeout; do
     command -v "$t" >/dev/null || die "$t not found (tools/setup.sh installs the Debian packages)"
   done
   local f
@@ -191,7 +192,9 @@ section() { printf '%s\t%s\n' "$1" "$2" >>"$work/sections.tsv"; }
 # row SECTION SCENE MODEL RENDERER CASE [REFERENCE] [CHECK]: one line of a side-by-side table.
 row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "${6:-}" "${7:-}" >>"$work/rows.tsv"; }
 # target LABEL METRIC CASE REFERENCE OP THRESHOLD UNIT [CHECKS]: METRIC ratio (REFERENCE/CASE,
-# render phase), rate (M samples/s/core), rss (GiB) or total (minutes of the whole bench).
+# render phase), whole (REFERENCE/CASE, whole process), rate (M samples/s/core), rss (GiB),
+# rss_grid (peak RSS less the image buffers, CHECKS image:MIB, over the grid's memory, CHECKS
+# info:FILE) or total (minutes of the whole bench).
 target() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "${8:-}" >>"$work/targets.tsv"; }
 
 # info_of FILE: the path of `zeta info FILE`'s output (run once per file: it reads every grid).
@@ -280,7 +283,7 @@ vdb_render_scene() {
     unavailable "zx_$key" "$why"
     [ -n "${UNAVAILABLE[zc_$key]:-}" ] || unavailable "zc_$key" "$why"
   fi
-  run_group "${GROUP_RUNS:-$runs}" "vr_$key" "zx_$key" "zc_$key"
+  run_group "${GROUP_RUNS:-$runs}" "vr_$key" "zx_$key" "zc_$key" ${GROUP_EXTRA:-}
   check "exact_$key" agree "zx_$key" "vr_$key"
   check "cache_$key" error "zc_$key" "zx_$key"
   local s="vdb_render's model"
@@ -395,19 +398,45 @@ bench_cloud() {
   file=$(cached_cloud cloud)
   size=$(res 1920 1080)
   scene_info "large cloud (\`zeta cloud\` defaults)" "$file"
+  local info
+  info=$(info_of "$file")
+  # Reading the file: zeta info against vdb_print -l (both read every grid whole).
+  add_case info_cloud tool "$zeta" info "$file"
+  add_case print_cloud tool vdb_print -l "$file"
+  run_group "$cloud_runs" print_cloud info_cloud
+  row "Reading a file" "large cloud" "read and describe" "vdb_print -l" print_cloud
+  row "Reading a file" "large cloud" "read and describe" "zeta info" info_cloud print_cloud
+  target "large cloud: zeta info within 1.25x vdb_print -l (whole process)" whole info_cloud print_cloud ">=" 0.8 x
   add_case cloud_ea zeta "$zeta" render "$file" -o "$work/img/cloud_ea.exr" --res "$size" --stats
-  run_group "$cloud_runs" cloud_ea
-  local paragraph="\`zeta cloud\` with its defaults (cached in \`$cache/\`), emission–absorption at $size, camera framed automatically; $cloud_runs run(s). Peak RSS against the grid's own memory (\`zeta info\`, scenes table)."
-  row "$s" "large cloud $size" "emission–absorption" "zeta" cloud_ea
+  local paragraph="\`zeta cloud\` with its defaults (cached in \`$cache/\`), emission–absorption at $size, camera framed automatically. Peak RSS against the grid's own memory (\`zeta info\`, scenes table)."
   if [ "${BENCH_CLOUD_VDB_RENDER:-1}" = 1 ]; then
-    GROUP_RUNS=$cloud_vdb_runs vdb_render_scene cloud "large cloud ($cloud_vdb_runs run)" "$file" "$size" \
-      -translate 0,0,5500 -lookat 0,0,0
-    paragraph+=" vdb_render's model on it: see the vdb_render section ($cloud_vdb_runs run of each renderer, to fit the 15 minutes)."
+    # The EA render runs in vdb_render's group, A B A B, so that their whole times pair up.
+    GROUP_EXTRA=cloud_ea GROUP_RUNS=$cloud_vdb_runs vdb_render_scene cloud "large cloud ($cloud_vdb_runs run)" "$file" \
+      "$size" -translate 0,0,5500 -lookat 0,0,0
+    paragraph+=" vdb_render's model on it, and the EA render beside it: see the vdb_render section ($cloud_vdb_runs run(s) of each, to fit the 15 minutes)."
+    target "large cloud $size: zeta EA in 1/3 of vdb_render's whole time" whole cloud_ea vr_cloud ">=" 3 x
+    target "large cloud $size: zeta --model vdb_render 2x faster than vdb_render (whole)" whole zx_cloud vr_cloud ">=" 2 x exact_cloud
   else
+    run_group "$cloud_runs" cloud_ea
     paragraph+=" vdb_render's model was not run on it (BENCH_CLOUD_VDB_RENDER=0)."
   fi
+  row "$s" "large cloud $size" "emission–absorption" "zeta" cloud_ea
   section "$s" "$paragraph"
-  target "large cloud, EA $size: peak RSS" rss cloud_ea "" "<" 8 GiB "info:$(info_of "$file")"
+  target "large cloud, EA $size: peak RSS" rss cloud_ea "" "<" 8 GiB "info:$info"
+  local w=${size%x*} h=${size#*x}
+  target "large cloud, EA $size: peak RSS within 1.25x the grid's memory plus the image" rss_grid cloud_ea "" "<" 1.25 x \
+    "info:$info,image:$(python3 -c "print(round($w * $h * 16 / 2**20, 1))")"
+}
+
+bench_read() {
+  # Reading a small file: zeta info against vdb_print -l on smoke1.vdb.
+  add_case info_smoke tool "$zeta" info "$assets/smoke1.vdb"
+  add_case print_smoke tool vdb_print -l "$assets/smoke1.vdb"
+  run_group "$runs" print_smoke info_smoke
+  section "Reading a file" "\`zeta info FILE\` (reads every grid, in its sandboxed reader, and describes each) against \`vdb_print -l FILE\` (reads every grid and lists its statistics), whole processes, A B A B."
+  row "Reading a file" "smoke1.vdb" "read and describe" "vdb_print -l" print_smoke
+  row "Reading a file" "smoke1.vdb" "read and describe" "zeta info" info_smoke print_smoke
+  target "smoke1: zeta info within 1.25x vdb_print -l (whole process)" whole info_smoke print_smoke ">=" 0.8 x
 }
 
 bench_micro() {
@@ -422,7 +451,7 @@ bench_micro() {
 # ----------------------------------------------------------------------------------------
 
 write_meta() {
-  meta command "tools/bench.sh $runs$([ "$quick" = 1 ] && echo " (BENCH_QUICK=1)")$([ "$only" != "vdb_render ea threads sparse cloud micro" ] && echo " (BENCH_ONLY=\"$only\")")"
+  meta command "tools/bench.sh $runs$([ "$quick" = 1 ] && echo " (BENCH_QUICK=1)")$([ "$only" != "read vdb_render ea threads sparse cloud micro" ] && echo " (BENCH_ONLY=\"$only\")")"
   meta runs "$runs"
   meta quick "$quick"
   meta cores "$(nproc)"
@@ -443,6 +472,7 @@ main() {
   scene_info "smoke1.vdb" "$assets/smoke1.vdb"
   scene_info "usd_density_heat.vdb" "$assets/usd_density_heat.vdb"
   [ -z "$sphere" ] || scene_info "fog sphere (\`zeta convert sphere_levelset.vdb --from-level-set\`)" "$sphere"
+  if enabled read; then bench_read; fi
   if enabled vdb_render; then bench_vdb_render_model; fi
   if enabled ea; then bench_ea; fi
   if enabled threads; then bench_threads; fi

@@ -70,7 +70,10 @@ class Run:
         self.setup = self.integrate = self.render = None
         self.threads = self.samples = self.shadow_samples = None
         self.effects = None
-        if renderer == "vdb_render":
+        if renderer == "tool":
+            # A command that renders nothing (zeta info, vdb_print): its phase is the whole run.
+            self.render = self.wall
+        elif renderer == "vdb_render":
             # The line after "ray-tracing <grid>..." is the render phase's timer.
             m = re.search(r"ray-tracing[^\n]*\n[^\n]*completed in ([\d.eE+-]+) sec", text)
             self.render = float(m.group(1)) if m else None
@@ -307,6 +310,18 @@ def main(work, out_path):
                 integ = ratio(cases[ref], cases[case], "integrate") if cases[case].renderer == "zeta" and \
                     cases[ref].renderer == "zeta" else None
                 extra = f" (whole {fmt(whole)}×" + (f", integrate {fmt(integ)}×" if integ else "") + ")"
+        elif metric == "whole":
+            value = ratio(cases[ref], cases[case], "wall") if not states else None
+        elif metric == "rss_grid":
+            rss = cases[case].peak_rss() if not states else None
+            grid = [n[5:] for n in need if n.startswith("info:")]
+            image = [float(n[6:]) for n in need if n.startswith("image:")]
+            need = [n for n in need if not n.startswith(("info:", "image:"))]
+            memory = scene_facts(read_text(grid[0]))["memory"] if grid else None
+            mib = number(r"^([\d.]+) MiB", memory or "")
+            if rss is not None and mib and image:
+                value = (rss - image[0]) / mib
+                extra = f" (peak {fmt_mib(rss)} less {fmt(image[0])} MiB of image buffers, over the grid's {memory})"
         elif metric == "rate":
             value = cases[case].med("rate_per_core") / 1e6 if not states and cases[case].med("rate_per_core") else None
         elif metric == "rss":
