@@ -421,6 +421,18 @@ bench_cloud() {
     paragraph+=" vdb_render's model was not run on it (BENCH_CLOUD_VDB_RENDER=0)."
   fi
   row "$s" "large cloud $size" "emission–absorption" "zeta" cloud_ea
+  # A sequence of 24 large caches (the cloud linked 24 times): the next frame's read overlaps
+  # this one's render.
+  mkdir -p "$work/seq"
+  local f
+  for f in $(seq -w 1 24); do ln -sf "$(realpath "$file")" "$work/seq/cloud.00$f.vdb"; done
+  add_case cloud_seq zeta "$zeta" render "$work/seq/cloud.####.vdb" --frames 1-24 -o "$work/seq/out.####.exr" --res "$size" \
+    --stats
+  run_group 1 cloud_seq
+  row "$s" "24 frames of the large cloud $size" "emission–absorption" "zeta --frames 1-24" cloud_seq
+  target "24-frame sequence of the large cloud $size: a frame in no more than one frame's whole time" per_frame cloud_seq \
+    cloud_ea ">=" 1 x "frames:24"
+  paragraph+=" The sequence links the cached cloud 24 times and renders it once (\`--frames 1-24\`)."
   section "$s" "$paragraph"
   target "large cloud, EA $size: peak RSS" rss cloud_ea "" "<" 8 GiB "info:$info"
   local w=${size%x*} h=${size#*x}

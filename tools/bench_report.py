@@ -312,6 +312,14 @@ def main(work, out_path):
                 extra = f" (whole {fmt(whole)}×" + (f", integrate {fmt(integ)}×" if integ else "") + ")"
         elif metric == "whole":
             value = ratio(cases[ref], cases[case], "wall") if not states else None
+        elif metric == "per_frame":
+            # REFERENCE's whole time over CASE's whole time per frame (CHECKS frames:N).
+            frames = [int(n[7:]) for n in need if n.startswith("frames:")]
+            need = [n for n in need if not n.startswith("frames:")]
+            ref_wall, case_wall = cases[ref].med("wall"), cases[case].med("wall")
+            if not states and frames and ref_wall and case_wall:
+                value = ref_wall / (case_wall / frames[0])
+                extra = f" ({fmt(case_wall / frames[0])} s a frame against {fmt(ref_wall)} s for one frame alone)"
         elif metric == "rss_grid":
             rss = cases[case].peak_rss() if not states else None
             grid = [n[5:] for n in need if n.startswith("info:")]

@@ -1,6 +1,9 @@
 #include "zeta/frame_sequence.h"
 
+#include "api/loaded_render.h"
 #include "core/format.h"
+#include "core/stopwatch.h"
+#include "render/render_budget.h"
 #include "render/volume_scene.h"
 #include "zeta/camera.h"
 #include "zeta/error.h"
@@ -9,6 +12,8 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <optional>
 
 namespace zeta {
 
@@ -169,12 +174,16 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
     // A framed camera, fixed on one frame for the whole range.
     RenderJob held = job;
     CameraSettings& camera = held.scene.settings.camera;
+    std::optional<VolumeScene> framed;  ///< the framing frame's volume, kept for its render
+    std::size_t framedIndex = frames.size();
     if (job.model == Model::Zeta && (!camera.eye || !camera.lookat)) {
         const std::vector<int> anchors = options.framingFrame ? std::vector<int>{*options.framingFrame} : frames;
-        for (int f : anchors) {
+        for (std::size_t a = 0; a < anchors.size(); ++a) {
+            const int f = anchors[a];
             const RenderJob first = jobOfFrame(job, f);
             if (!exists(first.scene.volume.file) && options.skipMissing && !options.framingFrame) continue;
-            const VolumeScene volume = VolumeScene::load(first.scene);
+            const VolumeScene& volume = framed.emplace(VolumeScene::load(first.scene));
+            if (!options.framingFrame) framedIndex = a;
             const RenderSettings& s = first.scene.settings;
             const Camera c = Camera::resolve(s.camera, worldBoxOf(volume.valueVoxels(), volume.density.grid().transform()),
                                              s.width, s.height);
@@ -184,9 +193,33 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
         }
     }
 
+    // Which frames render: not skipped as written already, their input there.
+    auto jobOf = [&](std::size_t k) { return jobOfFrame(held, frames[k]); };
+    auto written = [&](const RenderJob& j) {
+        bool done = options.skipExisting;
+        for (const Output& out : j.scene.outputs) done = done && exists(out.path);
+        return done;
+    };
+    auto renders = [&](const RenderJob& j) { return !written(j) && exists(j.scene.volume.file); };
+
+    // The next frame's volume is read while this one renders (zeta's model), if two volumes
+    // of this one's size fit in half the machine's memory: the read takes a core the render
+    // barely uses (the reader is one thread) and hides behind it.
+    std::future<VolumeScene> next;
+    std::size_t nextIndex = frames.size();
+    auto readAhead = [&](std::size_t k, const VolumeScene& current) {
+        std::size_t n = k + 1;
+        while (n < frames.size() && !renders(jobOf(n))) ++n;
+        const std::uint64_t bytes = current.density.grid().memUsage() + (current.field ? current.field->grid().memUsage() : 0);
+        if (n == frames.size() || 4 * bytes > machineMemoryBytes()) return;
+        nextIndex = n;
+        next = std::async(std::launch::async, [j = jobOf(n)] { return loadJobVolume(j); });
+    };
+
     for (std::size_t k = 0; k < frames.size(); ++k) {
         control.check();
-        const RenderJob frameJob = jobOfFrame(held, frames[k]);
+        if (framedIndex < k) framed.reset();  // its frame did not render (written already)
+        const RenderJob frameJob = jobOf(k);
         FrameReport report;
         report.frame = frames[k];
         report.index = int(k);
@@ -194,9 +227,7 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
         report.input = frameJob.scene.volume.file;
         for (const Output& out : frameJob.scene.outputs) report.outputs.push_back(out.path);
 
-        bool done = options.skipExisting;
-        for (const std::string& path : report.outputs) done = done && exists(path);
-        if (done) {
+        if (written(frameJob)) {
             report.status = FrameReport::Status::SkippedExisting;
         } else if (!exists(report.input)) {
             if (!options.skipMissing) {
@@ -206,9 +237,23 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
             report.status = FrameReport::Status::SkippedMissing;
         } else {
             checkOutputs(frameJob.scene.outputs, {report.input});
-            const RenderOutput output = render(frameJob, control);
-            writeOutputs(output, frameJob.scene.outputs);
-            report.output = &output;
+            std::optional<RenderOutput> output;
+            if (frameJob.model == Model::Zeta) {
+                // The frame's time: its wait for the volume (or its read), then its render.
+                const auto t0 = Clock::now();
+                const VolumeScene volume = nextIndex == k    ? next.get()
+                                           : framedIndex == k ? std::move(*framed)
+                                                              : loadJobVolume(frameJob);
+                framedIndex = frames.size();
+                nextIndex = frames.size();
+                readAhead(k, volume);
+                output.emplace(renderLoaded(volume, frameJob, control));
+                output->seconds = secondsSince(t0);
+            } else {
+                output.emplace(render(frameJob, control));
+            }
+            writeOutputs(*output, frameJob.scene.outputs);
+            report.output = &*output;
             if (onFrame) onFrame(report);
             continue;
         }

@@ -2,6 +2,7 @@
 
 #include "accuracy/error_estimate.h"
 #include "accuracy/reference.h"
+#include "api/loaded_render.h"
 #include "core/format.h"
 #include "render/renderer.h"
 #include "vdb_render/vdb_render_model.h"
@@ -155,10 +156,12 @@ policyOf(const VolumeBinding& b)
     return b.sanitize ? BadVoxelPolicy::Sanitize : BadVoxelPolicy::Refuse;
 }
 
-/// The grids @a job's scene binds; with a scene file, a problem names the file and the JSON
-/// path that led to it (volume.file for a missing volume file, else volume).
+} // namespace
+
+/// With a scene file, a problem names the file and the JSON path that led to it (volume.file
+/// for a missing volume file, else volume).
 VolumeScene
-loadVolume(const RenderJob& job)
+loadJobVolume(const RenderJob& job)
 {
     if (job.sceneFile.empty()) return VolumeScene::load(job.scene);
     try {
@@ -168,6 +171,8 @@ loadVolume(const RenderJob& job)
         throw InputError(job.sceneFile + (noFile ? ": volume.file: " : ": volume: ") + e.what());
     }
 }
+
+namespace {
 
 /// The image with only the AOV layers @a aovs (and the error estimate) kept.
 Image
@@ -237,7 +242,16 @@ render(const RenderJob& job, const RenderControl& control)
         if (job.model == Model::VdbRender) {
             return renderVdbRender(DensityVolume::load(b.file, b.density, policyOf(b), b.fromLevelSet), job, control);
         }
-        return renderZeta(loadVolume(job), job, control);
+        return renderZeta(loadJobVolume(job), job, control);
+    });
+}
+
+RenderOutput
+renderLoaded(const VolumeScene& volume, const RenderJob& job, const RenderControl& control)
+{
+    return timed([&] {
+        validate(job);
+        return renderZeta(volume, job, control);
     });
 }
 

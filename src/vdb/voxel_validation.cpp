@@ -1,8 +1,9 @@
 #include "vdb/voxel_validation.h"
 
+#include "core/parallel_for.h"
+
 #include <openvdb/tools/ChangeBackground.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -66,7 +67,7 @@ template <typename Scan>
 ValuePart
 reduceParts(std::size_t n, const Scan& scan)
 {
-    return tbb::parallel_reduce(
+    return parallelReduce(
         tbb::blocked_range<std::size_t>(0, n), ValuePart{},
         [&](const tbb::blocked_range<std::size_t>& r, ValuePart part) {
             for (std::size_t i = r.begin(); i < r.end(); ++i) scan(i, part);

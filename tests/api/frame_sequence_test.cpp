@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 namespace zeta::test {
 namespace frame_sequence_test {
@@ -102,6 +103,33 @@ run(const RenderJob& job, const SequenceOptions& o, std::vector<std::string>* ca
         if (cameras && f.output) cameras->push_back(f.output->camera->describe());
     });
     return seen;
+}
+
+TEST(Sequence, FramesReadAheadRenderAsEachFrameAlone)
+{
+    // Frames 2..5 are read while the one before renders; every image must be the one that
+    // frame gives rendered on its own with the sequence's camera.
+    const std::string dir = scratchFolder();
+    writeFrames(dir, 5);
+    const RenderJob job = sequenceJob(dir);
+    SequenceOptions o;
+    o.range = FrameRange::parse("1-5");
+    std::vector<std::vector<float>> images;
+    std::optional<Camera> camera;
+    renderSequence(job, o, [&](const FrameReport& f) {
+        ASSERT_TRUE(f.output);
+        images.push_back(f.output->image.rgba);
+        camera = f.output->camera;
+    });
+    ASSERT_EQ(images.size(), 5u);
+    ASSERT_TRUE(camera);
+    for (int f = 1; f <= 5; ++f) {
+        RenderJob alone = job;
+        alone.scene.volume.file = framePath(job.scene.volume.file, f);
+        alone.scene.settings.camera.eye = camera->eye();
+        alone.scene.settings.camera.lookat = camera->lookat();
+        EXPECT_EQ(render(alone).image.rgba, images[std::size_t(f - 1)]) << "frame " << f;
+    }
 }
 
 TEST(Sequence, RendersEveryFrameWithOneCameraAndResumesToTheSameBits)
