@@ -1,12 +1,8 @@
 #pragma once
 /// @file parallel_for.h
-/// @brief tbb::parallel_for and tbb::parallel_reduce, with the ordering they guarantee made
-/// visible to ThreadSanitizer.
+/// @brief tbb::parallel_for, with the ordering it guarantees made visible to ThreadSanitizer.
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-
-#include <utility>
 
 #if defined(__SANITIZE_THREAD__)
 #define ZETA_THREAD_SANITIZER 1
@@ -47,38 +43,6 @@ parallelFor(const Range& range, const Body& body)
     __tsan_acquire(&join);
 #else
     tbb::parallel_for(range, body);
-#endif
-}
-
-/// @brief tbb::parallel_reduce(@a range, @a identity, @a body, @a reduce) (the functional
-/// form: body(part, value) returns the value with the part added; reduce(a, b) merges b, the
-/// later parts, into a); under ThreadSanitizer, also the edges from each body to the merges
-/// that read its value, and from the merges to the caller.
-template <typename Range, typename Value, typename Body, typename Reduce>
-Value
-parallelReduce(const Range& range, const Value& identity, const Body& body, const Reduce& reduce)
-{
-#ifdef ZETA_THREAD_SANITIZER
-    char fork = 0, join = 0;
-    __tsan_release(&fork);
-    Value v = tbb::parallel_reduce(
-        range, identity,
-        [&](const Range& part, Value value) {
-            __tsan_acquire(&fork);
-            value = body(part, std::move(value));
-            __tsan_release(&join);
-            return value;
-        },
-        [&](Value a, const Value& b) {
-            __tsan_acquire(&join);
-            a = reduce(std::move(a), b);
-            __tsan_release(&join);
-            return a;
-        });
-    __tsan_acquire(&join);
-    return v;
-#else
-    return tbb::parallel_reduce(range, identity, body, reduce);
 #endif
 }
 

@@ -140,26 +140,37 @@ receiveText(int fd, std::string& text)
     return readExactly(fd, text.data(), length);
 }
 
+/// A message of @a size bytes at @a data with room for one descriptor beside it.
+struct FdMessage {
+    iovec io;
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+    msghdr msg{};
+
+    FdMessage(void* data, std::size_t size) : io{data, size}
+    {
+        msg.msg_iov = &io;
+        msg.msg_iovlen = 1;
+        msg.msg_control = control;
+        msg.msg_controllen = sizeof(control);
+    }
+    FdMessage(const FdMessage&) = delete;
+    FdMessage& operator=(const FdMessage&) = delete;
+};
+
 /// @brief Send @a size bytes at @a data with the descriptor @a fd attached (none if -1).
 bool
 sendWithFd(int channel, const void* data, std::size_t size, int fd)
 {
     if (fd < 0) return writeAll(channel, data, size, true);
-    iovec io{const_cast<void*>(data), size};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
-    msghdr msg{};
-    msg.msg_iov = &io;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof(control);
-    cmsghdr* c = CMSG_FIRSTHDR(&msg);
+    FdMessage m(const_cast<void*>(data), size);
+    cmsghdr* c = CMSG_FIRSTHDR(&m.msg);
     c->cmsg_level = SOL_SOCKET;
     c->cmsg_type = SCM_RIGHTS;
     c->cmsg_len = CMSG_LEN(sizeof(int));
     std::memcpy(CMSG_DATA(c), &fd, sizeof(int));
     ssize_t n;
     do {
-        n = ::sendmsg(channel, &msg, MSG_NOSIGNAL);
+        n = ::sendmsg(channel, &m.msg, MSG_NOSIGNAL);
     } while (n < 0 && errno == EINTR);
     if (n <= 0) return false;
     return std::size_t(n) == size || writeAll(channel, static_cast<const char*>(data) + n, size - std::size_t(n), true);
@@ -170,19 +181,13 @@ sendWithFd(int channel, const void* data, std::size_t size, int fd)
 bool
 receiveWithFd(int channel, void* data, std::size_t size, OwnedFd& fd)
 {
-    iovec io{data, size};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
-    msghdr msg{};
-    msg.msg_iov = &io;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof(control);
+    FdMessage m(data, size);
     ssize_t n;
     do {
-        n = ::recvmsg(channel, &msg, MSG_CMSG_CLOEXEC);
+        n = ::recvmsg(channel, &m.msg, MSG_CMSG_CLOEXEC);
     } while (n < 0 && errno == EINTR);
     if (n <= 0) return false;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+    for (cmsghdr* c = CMSG_FIRSTHDR(&m.msg); c; c = CMSG_NXTHDR(&m.msg, c)) {
         if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_RIGHTS && c->cmsg_len == CMSG_LEN(sizeof(int))) {
             int received = -1;
             std::memcpy(&received, CMSG_DATA(c), sizeof(int));

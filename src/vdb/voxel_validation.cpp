@@ -62,21 +62,24 @@ struct ValuePart {
     }
 };
 
-/// Merge the parts @a scan makes of items [0, n), in parallel, in item order.
+/// @brief Merge the parts @a scan makes of items [0, n): fixed chunks scanned in parallel,
+/// merged in order, so the result does not depend on the threads.
+/// @details Why not tbb::parallel_reduce: it copies the values between threads inside TBB,
+/// where ThreadSanitizer cannot see the hand-over (Debian's TBB is not instrumented).
 template <typename Scan>
 ValuePart
 reduceParts(std::size_t n, const Scan& scan)
 {
-    return parallelReduce(
-        tbb::blocked_range<std::size_t>(0, n), ValuePart{},
-        [&](const tbb::blocked_range<std::size_t>& r, ValuePart part) {
-            for (std::size_t i = r.begin(); i < r.end(); ++i) scan(i, part);
-            return part;
-        },
-        [](ValuePart a, const ValuePart& b) {
-            a.merge(b);
-            return a;
-        });
+    constexpr std::size_t kChunk = 256;
+    std::vector<ValuePart> parts((n + kChunk - 1) / kChunk);
+    parallelFor(tbb::blocked_range<std::size_t>(0, parts.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t c = r.begin(); c < r.end(); ++c) {
+            for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) scan(i, parts[c]);
+        }
+    });
+    ValuePart all;
+    for (const ValuePart& part : parts) all.merge(part);
+    return all;
 }
 
 /// The values of one leaf: its range, the box of its voxels that are active or not

@@ -112,11 +112,9 @@ TEST(Sequence, FramesReadAheadRenderAsEachFrameAlone)
     const std::string dir = scratchFolder();
     writeFrames(dir, 5);
     const RenderJob job = sequenceJob(dir);
-    SequenceOptions o;
-    o.range = FrameRange::parse("1-5");
     std::vector<std::vector<float>> images;
     std::optional<Camera> camera;
-    renderSequence(job, o, [&](const FrameReport& f) {
+    renderSequence(job, SequenceOptions{FrameRange::parse("1-5")}, [&](const FrameReport& f) {
         ASSERT_TRUE(f.output);
         images.push_back(f.output->image.rgba);
         camera = f.output->camera;
