@@ -202,8 +202,8 @@ renderSequence(const RenderJob& job, const SequenceOptions& options,
     };
     auto renders = [&](const RenderJob& j) { return !written(j) && exists(j.scene.volume.file); };
 
-    // The next frame's volume is read while this one renders (zeta's model), if two volumes
-    // of this one's size fit in half the machine's memory: the read takes a core the render
+    // The next frame's volume is read while this one renders (zeta's model), if four volumes
+    // of this one's size fit in the machine's memory: the read takes a core the render
     // barely uses (the reader is one thread) and hides behind it.
     std::future<VolumeScene> next;
     std::size_t nextIndex = frames.size();
