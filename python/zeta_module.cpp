@@ -222,7 +222,9 @@ vdbRenderOf(Settings& k, VdbRenderSettings& v)
     if (k.take("fov", fov)) v.fov = fov;
     std::string shadows(nameOf(ShadowMode::Exact));
     k.take("shadows", shadows);
-    v.shadowCache = parseChoice<ShadowMode>("shadows", shadows) == ShadowMode::Cache;
+    const ShadowMode mode = parseChoice<ShadowMode>("shadows", shadows);
+    if (mode == ShadowMode::Map) throw InputError("shadows: map is not a mode of model='vdb_render': give exact or cache");
+    v.shadowCache = mode == ShadowMode::Cache;
 }
 
 /// The medium and the lights of zeta's model.

@@ -26,6 +26,7 @@ add_library(zeta_lib SHARED
   render/kernels_single_scattering.cpp
   render/kernels_transfer_function.cpp
   render/shadow_cache.cpp
+  render/shadow_map.cpp
   render/settings_validation.cpp
   render/renderer.cpp
   render/render_budget.cpp
@@ -73,6 +74,7 @@ add_library(zeta_cli STATIC
   cli/parse_errors.cpp
   cli/scene_options.cpp
   cli/render_command.cpp
+  cli/stats_report.cpp
   cli/info_command.cpp
   cli/diff_command.cpp
   cli/study_command.cpp

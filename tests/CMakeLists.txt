@@ -7,6 +7,7 @@ set(zeta_threaded_library_tests
   vdb/leaf_bricks_test.cpp
   render/determinism_test.cpp
   render/effects_test.cpp
+  render/shadow_map_test.cpp
   vdb_render/vdb_render_parity_test.cpp
   image/image_parts_test.cpp
   api/render_api_test.cpp
@@ -40,6 +41,7 @@ else()
     render/determinism_test.cpp
     render/camera_test.cpp
     render/effects_test.cpp
+    render/shadow_map_test.cpp
     vdb_render/vdb_render_parity_test.cpp
     accuracy/accuracy_study_test.cpp
     accuracy/error_estimate_test.cpp

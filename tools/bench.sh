@@ -194,7 +194,8 @@ row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "${6:-}" 
 # target LABEL METRIC CASE REFERENCE OP THRESHOLD UNIT [CHECKS]: METRIC ratio (REFERENCE/CASE,
 # render phase), whole (REFERENCE/CASE, whole process), rate (M samples/s/core), rss (GiB),
 # rss_grid (peak RSS less the image buffers, CHECKS image:MIB, over the grid's memory, CHECKS
-# info:FILE) or total (minutes of the whole bench).
+# info:FILE), rms (CASE an error check: the RMS of its two images' difference) or total
+# (minutes of the whole bench).
 target() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "${8:-}" >>"$work/targets.tsv"; }
 
 # info_of FILE: the path of `zeta info FILE`'s output (run once per file: it reads every grid).
@@ -318,10 +319,18 @@ bench_ea() {
   add_case ab_dense zeta "${z[@]}" "$smoke" -o "$work/img/ab_dense.exr" --res "$size" --emission 0,0,0 --dense --stats
   add_case lit_exact zeta "${z[@]}" "$lit" -o "$work/img/lit_exact.exr" --res "$size" --shadows exact --stats
   add_case lit_cache zeta "${z[@]}" "$lit" -o "$work/img/lit_cache.exr" --res "$size" --shadows cache --stats
-  run_group "$runs" ea_sparse ea_dense ab_sparse ab_dense lit_exact lit_cache
+  add_case lit_map zeta "${z[@]}" "$lit" -o "$work/img/lit_map.exr" --res "$size" --shadows map --stats
+  # At the same steps as zeta study runs them (shadow step = step): the map against exact shadows
+  # whose own error is then small.
+  add_case lit_exact_same zeta "${z[@]}" "$lit" -o "$work/img/lit_exact_same.exr" --res "$size" --shadow-step 0.5 --stats
+  add_case lit_map_same zeta "${z[@]}" "$lit" -o "$work/img/lit_map_same.exr" --res "$size" --shadow-step 0.5 \
+    --shadows map --stats
+  run_group "$runs" ea_sparse ea_dense ab_sparse ab_dense lit_exact lit_cache lit_map lit_exact_same lit_map_same
   check ea_dense agree ea_sparse ea_dense
   check ab_dense agree ab_sparse ab_dense
   check lit_cache error lit_cache lit_exact
+  check lit_map error lit_map lit_exact
+  check lit_map_same error lit_map_same lit_exact_same
 
   local s="Emission–absorption and absorption only"
   section "$s" "zeta's own model on smoke1.vdb (\`zeta render FILE --res $size\`: absorption 1 per world unit, source 1, step 0.5 voxel, trilinear), sparse (the leaf spans) against \`--dense\` (every sample through a dense copy); the two images must agree to $tolerance."
@@ -333,10 +342,17 @@ bench_ea() {
 
   section effects "\`assets/smoke1.vdb\` (the lit scene \`assets/scenes/smoke_lit.json\` renders it too) at $size, step 0.5 voxel, shadow step 1 voxel; medians of the runs above (the lit scene's shadow-cache error: see \"Lit smoke\")."
   printf '%s\t%s\n' "\`smoke1.vdb --emission 0,0,0\`" ab_sparse "\`smoke1.vdb\`" ea_sparse \
-    "\`smoke_lit.json --shadows exact\`" lit_exact "\`smoke_lit.json --shadows cache\`" lit_cache >>"$work/effects.tsv"
-  section "Lit smoke" "\`assets/scenes/smoke_lit.json\` (single scattering of one directional light, ambient light) at $size with exact shadows and with the shadow cache, whose error against exact shadows is reported; the effects table below shows what each costs."
+    "\`smoke_lit.json --shadows exact\`" lit_exact "\`smoke_lit.json --shadows cache\`" lit_cache \
+    "\`smoke_lit.json --shadows map\`" lit_map >>"$work/effects.tsv"
+  section "Lit smoke" "\`assets/scenes/smoke_lit.json\` (single scattering of one directional light, ambient light) at $size with exact shadows, the shadow cache and the shadow map, whose errors against exact shadows are reported: at the scene's steps (step 0.5, shadow step 1 voxel) and at the same steps (\`--shadow-step 0.5\`); the effects table below shows what each costs."
   row "Lit smoke" "smoke_lit.json $size" "single scattering, 1 light, ambient" "zeta, exact shadows" lit_exact
   row "Lit smoke" "smoke_lit.json $size" "single scattering, 1 light, ambient" "zeta, shadow cache" lit_cache lit_exact lit_cache
+  row "Lit smoke" "smoke_lit.json $size" "single scattering, 1 light, ambient" "zeta, shadow map" lit_map lit_exact lit_map
+  row "Lit smoke" "smoke_lit.json $size --shadow-step 0.5" "single scattering, 1 light, ambient" "zeta, exact shadows" lit_exact_same
+  row "Lit smoke" "smoke_lit.json $size --shadow-step 0.5" "single scattering, 1 light, ambient" "zeta, shadow map" lit_map_same lit_exact_same lit_map_same
+  target "lit smoke $size: --shadows map against --shadows exact, whole process" whole lit_map lit_exact ">=" 10 x lit_map
+  target "lit smoke $size: --shadows map against --shadows exact, render phase" ratio lit_map lit_exact ">=" 10 x lit_map
+  target "lit smoke $size, shadow step = step: the map's RMSE against exact shadows" rms lit_map_same "" "<" 0.0005 ""
 }
 
 bench_threads() {

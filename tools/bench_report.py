@@ -342,6 +342,11 @@ def main(work, out_path):
         elif metric == "total":
             value = float(meta["total_s"]) / 60 if "total_s" in meta else None
             states = []
+        elif metric == "rms":
+            # CASE names an error check here: the RMS of its images' difference.
+            check = checks.get(case)
+            value = check.rms if check is not None and check.ran else None
+            states = [s for s in (case_state(check.a), case_state(check.b)) if s] if check is not None else []
         if states:
             failed = [s for s in states if s.startswith("FAILED")]
             verdict = "; ".join(failed or states)

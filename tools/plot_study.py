@@ -47,7 +47,7 @@ TOLERANCE_FIGURE_INCHES = (7.0, 6.0)
 RULE_COLOURS = {"riemann": "tab:blue", "max": "tab:orange", "linear": "tab:green", "exact": "tab:red"}
 OTHER_COLOUR = "tab:gray"
 # Lit scenes: one colour per shadow mode (all their runs are riemann).
-SHADOW_COLOURS = {"exact": "tab:blue", "cache": "tab:purple"}
+SHADOW_COLOURS = {"exact": "tab:blue", "cache": "tab:purple", "map": "tab:green"}
 ZETA_LINE_STYLES = {"table": "-", "exact": "--"}
 # Markers of the runs that are alone in their group, cycled by table size.
 SINGLE_MARKERS = ("^", "D", "P", "X", "*")

@@ -53,8 +53,8 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:die_after_fork=0:suppressions=$PWD/../tools/tsan.supp"
 if [ "$sanitize" = thread ]; then
   # The tests whose renders run on several threads: determinism, the API's progress and
-  # cancellation, the shadow caches filled by all threads, sequences.
-  ctest --output-on-failure -j"$(nproc)" -R 'Determinism|RenderApi|Sequence|Effects|LeafBricks|VdbRenderModel|Crop'
+  # cancellation, the shadow caches filled and the shadow maps swept by all threads, sequences.
+  ctest --output-on-failure -j"$(nproc)" -R 'Determinism|RenderApi|Sequence|Effects|LeafBricks|VdbRenderModel|Crop|ShadowMap.IsTheSame'
 else
   ctest --output-on-failure -j"$(nproc)"
 fi

@@ -27,11 +27,12 @@ struct RenderStats {
     std::uint64_t bricksIndexed = 0;     ///< bricks that could have been filled
     std::uint64_t denseBytes = 0;        ///< dense copies (--dense)
     std::uint64_t shadowCacheBytes = 0;  ///< shadow caches (--shadows cache)
+    std::uint64_t shadowMapBytes = 0;    ///< shadow maps (--shadows map)
     std::string effects;           ///< the effects the kernel computed (EffectSet::describe)
 
     double skippedFraction() const { return boxLength > 0.0 ? 1.0 - spanLength / boxLength : 0.0; }
     double samplesPerSecond() const { return seconds > 0.0 ? double(samples) / seconds : 0.0; }
-    std::uint64_t sideBytes() const { return maskBytes + brickBytes + denseBytes + shadowCacheBytes; }
+    std::uint64_t sideBytes() const { return maskBytes + brickBytes + denseBytes + shadowCacheBytes + shadowMapBytes; }
 
     RenderStats& operator+=(const RenderStats& o)
     {

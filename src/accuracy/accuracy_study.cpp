@@ -173,7 +173,7 @@ plannedRuns(const StudyPlan& plan, SamplerKind sampler, bool lit)
     validate(plan);
     std::vector<StudyRow> rows;
     if (lit) {
-        for (const ShadowMode shadows : {ShadowMode::Exact, ShadowMode::Cache}) {
+        for (const ShadowMode shadows : {ShadowMode::Exact, ShadowMode::Cache, ShadowMode::Map}) {
             for (double step : plan.stepsVoxels) {
                 StudyRow row{Quadrature::Riemann, ZetaMode::Table, RenderSettings{}.tableSize, step};
                 row.shadows = shadows;

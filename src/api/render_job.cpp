@@ -128,8 +128,9 @@ renderZeta(const VolumeScene& volume, const RenderJob& job, const RenderControl&
     // Only grids emit where nothing absorbs; a constant source shines through its extinction.
     const bool emits = volume.field || volume.transferFunction;
     noteEmpty(volume.density, (m.sigmaA + m.sigmaS) * m.densityScale, emits, out, out.warnings);
-    if (settings.shadows == ShadowMode::Cache && !volume.effects().lights) {
-        out.warnings.push_back("--shadows cache: the scene has no lights that shine on the medium; nothing to cache");
+    if (settings.shadows != ShadowMode::Exact && !volume.effects().lights) {
+        out.warnings.push_back("--shadows " + std::string(nameOf(settings.shadows)) +
+                               ": the scene has no lights that shine on the medium; nothing to tabulate");
     }
     return out;
 }

@@ -3,6 +3,7 @@
 #include "cli/option_parsing.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
+#include "cli/stats_report.h"
 #include "cli/vdb_render_options.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
@@ -125,42 +126,6 @@ checkPartOutputs(const std::vector<Output>& outputs)
     }
 }
 
-void
-printStats(const RenderOutput& r)
-{
-    const RenderStats& s = r.stats;
-    std::cout << std::fixed << std::setprecision(3);
-    std::cout << "grid        " << r.label << "\n";
-    if (!s.effects.empty()) std::cout << "effects     " << s.effects << "\n";
-    if (r.camera) std::cout << "camera      " << r.camera->describe() << "\n";
-    std::cout << "rays        " << s.rays << " (" << s.raysHit << " enter the volume)\n"
-              << "samples     " << s.samples << " primary, " << s.shadowSamples << " shadow\n"
-              << "spans       " << s.spans << "\n"
-              << "skipped     " << std::setprecision(1) << 100.0 * s.skippedFraction()
-              << "% of the ray length inside the volume's box\n"
-              << "terminated  " << s.terminated << " rays (transmittance below the cut-off)\n"
-              << "capped      " << s.cappedRays << " rays at " << kMaxRaySamples << " samples (the per-ray cap)\n"
-              << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
-              << "integrate   " << s.seconds << " s on " << s.threads << (s.threads == 1 ? " thread\n" : " threads\n")
-              << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
-    const auto mib = [](std::uint64_t b) { return double(b) / double(1 << 20); };
-    std::cout << std::setprecision(1) << "side data   " << mib(s.sideBytes()) << " MiB: span mask " << mib(s.maskBytes)
-              << ", bricks " << mib(s.brickBytes) << " (" << s.bricksFilled << " of " << s.bricksIndexed
-              << " filled), dense " << mib(s.denseBytes) << ", shadow caches " << mib(s.shadowCacheBytes) << "\n";
-    if (r.reference) {
-        std::cout << std::scientific << std::setprecision(3) << "reference   step " << std::defaultfloat
-                  << r.reference->stepVoxels << " voxels (" << (r.reference->converged ? "converged" : "not converged")
-                  << ": the last halving changed a pixel by " << std::scientific << r.reference->lastChange << ")\n";
-    }
-    std::cout << std::fixed << std::setprecision(3) << "total       " << r.seconds << " s\n";
-    if (r.error) {
-        const ErrorSummary& e = *r.error;
-        std::cout << std::scientific << std::setprecision(3) << "error       estimated max " << e.maxError
-                  << ", rms " << e.rmsError << " (Richardson, order " << e.order << ", step " << std::defaultfloat
-                  << e.stepVoxels << " voxels, " << e.renders << " renders)\n";
-    }
-}
-
 /// Prints a render's notice (a large render's estimate) on stderr, once however many renders
 /// an accuracy mode makes.
 NoticeCallback
@@ -231,7 +196,9 @@ vdbRenderJob(const RenderArgs& a)
     job.model = Model::VdbRender;
     job.vdbRender = vdbRenderSettings(a.vdb, a.step, a.scene.lookat, a.scene.up, a.scene.fov, a.scene.res,
                                       a.scene.threads);
-    job.vdbRender.shadowCache = !a.shadows.empty() && parseChoice<ShadowMode>("--shadows", a.shadows) == ShadowMode::Cache;
+    const ShadowMode shadows = a.shadows.empty() ? ShadowMode::Exact : parseChoice<ShadowMode>("--shadows", a.shadows);
+    if (shadows == ShadowMode::Map) throw InputError("--shadows map is not a mode of --model vdb_render: give exact or cache");
+    job.vdbRender.shadowCache = shadows == ShadowMode::Cache;
     if (!a.vdb.cacheSpacing.empty() && !job.vdbRender.shadowCache) {
         throw InputError("--shadow-cache-spacing is an option of --shadows cache");
     }

@@ -65,7 +65,7 @@ struct IndexLight {
     openvdb::Vec3d toLightIndex;  ///< directional: its index image (index units per world unit)
     openvdb::Vec3d positionIndex; ///< point: index position
     openvdb::Vec3d radiance;      ///< color * intensity (point: at unit distance)
-    int cache = -1;               ///< index of its shadow cache, or -1: march
+    int cache = -1;               ///< index of its shadow lookup (cache or map), or -1: march
 };
 
 /// @brief No lights: no in-scattering and no shadow rays.
@@ -81,10 +81,10 @@ struct NoLights {
 };
 
 /// @brief Single scattering from every light, with its transmittance from a shadow march or,
-/// for directional lights in cache mode, from a cache lookup.
+/// for directional lights in cache or map mode, from a lookup.
 /// @tparam MarcherT ShadowMarcher over this path's sampler and spans
-/// @tparam CacheSamplerT D toward a cached light at an index position, with samples() (the
-///         density samples it took), e.g. CachedShadowDepth
+/// @tparam CacheSamplerT D toward a tabulated light at an index position, with samples() (the
+///         density samples it took), e.g. CachedShadowDepth or MappedShadowDepth
 /// @details The in-scattered radiance per unit extinction at p is
 ///     Lscatter = albedo * sum_l phase(l . d) * L_l * exp(-sigmaPerValue * D_l(p))
 /// with D_l the density integral toward light l (shadow_march.h).

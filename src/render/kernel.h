@@ -14,7 +14,7 @@
 #include "integrate/shadow_march.h"
 #include "render/pixel_loop.h"
 #include "render/render_budget.h"
-#include "render/shadow_cache.h"
+#include "render/shadow_lookup.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/samplers.h"
@@ -38,7 +38,8 @@ namespace zeta {
 /// Which emission term a kernel computes.
 enum class EmissionKind { None, Field, Density };
 /// Which lights a kernel computes: none, or single scattering from every light, each through
-/// its shadow ray or (a directional light in cache mode, IndexLight::cache) its shadow cache.
+/// its shadow ray or (a directional light in cache or map mode, IndexLight::cache) its shadow
+/// cache or map.
 enum class LightKind { None, SingleScattering };
 
 /// @brief Everything the per-pixel work reads, shared by all threads; built by render().
@@ -78,7 +79,9 @@ struct KernelContext {
     double anisotropy = 0.0;
     double shadowDt = 0.0;               ///< world step of shadow rays
     double shadowStopDepth = 0.0;        ///< density integral past which a light is blocked
-    std::vector<LazyVoxelCache*> shadowCaches;  ///< per cached light (IndexLight::cache), its voxels' D
+    /// Per tabulated light (IndexLight::cache): its voxels' D (cache mode) or its map (map mode).
+    std::vector<LazyVoxelCache*> shadowCaches;
+    std::vector<const ShadowMap*> shadowMaps;
     // Outputs.
     Image* image = nullptr;
     bool aovPerLight = false;            ///< one scatter layer per light
@@ -302,7 +305,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
         }
     };
     using Marcher = ShadowMarcher<SamplerT<Voxels>, Walker>;
-    using CacheSampler = CachedShadowDepth<Marcher>;
+    using CacheSampler = ShadowLookup<Marcher>;
     auto lights = [&]() {
         if constexpr (Lights == LightKind::None) {
             return NoLights{};
@@ -311,7 +314,14 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
                             c.backgroundDensity, c.shadowStopDepth);
             std::vector<CacheSampler> caches;
             for (const IndexLight& l : c.lights) {
-                if (l.cache >= 0) caches.emplace_back(*c.shadowCaches[l.cache], marcher, l.toLightIndex, c.box, c.sampler);
+                if (l.cache < 0) continue;
+                if (const ShadowMap* map = c.shadowMaps[l.cache]) {
+                    caches.emplace_back(MappedShadowDepth<Marcher>(*map, marcher, l.toLightIndex, c.box, c.sampler,
+                                                                   c.shadowStopDepth));
+                } else {
+                    caches.emplace_back(CachedShadowDepth<Marcher>(*c.shadowCaches[l.cache], marcher, l.toLightIndex,
+                                                                   c.box, c.sampler));
+                }
             }
             return SingleScattering<Spectrum, Marcher, CacheSampler>(c.lights, c.albedo,
                                                                      Spectrum(extinction.sigmaPerValue), c.anisotropy,

@@ -17,6 +17,9 @@ namespace {
 constexpr double kBrickBytesPerLeaf = 729.0 * sizeof(float) * 1.5;
 /// A shadow cache holds a float per voxel of the mask's leaves.
 constexpr double kCacheBytesPerLeaf = 512.0 * sizeof(float) * 1.5;
+/// A shadow map holds a float per node over the mask's leaves, its blocks' aprons adding 729/512
+/// (shadow_map.h); nodes per voxel are 1 / (step^2 * min(step, shadow step)).
+constexpr double kMapBytesPerLeafVoxelNode = 1.5 * (729.0 / 512.0) * sizeof(float);
 
 std::string
 gib(double bytes)
@@ -48,6 +51,11 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
     const bool lights = scene.effects().lights;
     if (lights && s.shadows == ShadowMode::Cache) {
         b.cacheBytes = double(scene.lights.size()) * double(scene.density.grid().tree().leafCount()) * kCacheBytesPerLeaf;
+    }
+    if (lights && s.shadows == ShadowMode::Map) {
+        const double nodesPerVoxel = 1.0 / (s.stepVoxels * s.stepVoxels * std::min(s.stepVoxels, s.shadowStepVoxels));
+        b.mapBytes = double(scene.lights.size()) * double(scene.density.grid().tree().leafCount()) * 512.0 *
+                     nodesPerVoxel * kMapBytesPerLeafVoxelNode;
     }
     if (!voxels.empty()) {
         const openvdb::Vec3d d = voxels.dim().asVec3d();
@@ -89,11 +97,13 @@ checkBudget(const RenderBudget& b, const RenderSettings& s, std::uint64_t machin
         if (b.denseBytes > 0.0) why += ", dense copy " + gib(b.denseBytes);
         if (b.brickBytes > 0.0) why += ", leaf bricks " + gib(b.brickBytes);
         if (b.cacheBytes > 0.0) why += ", shadow caches " + gib(b.cacheBytes);
+        if (b.mapBytes > 0.0) why += ", shadow maps " + gib(b.mapBytes);
         why += ") but this machine has " + gib(double(machineBytes));
         std::string fit;
         if (b.denseBytes > 0.5 * double(machineBytes)) fit = "; drop --dense (the sparse path stores the leaves only)";
         else if (b.imageBytes > 0.5 * double(machineBytes)) fit = "; render it as --tile parts and zeta merge them";
         else if (b.cacheBytes > 0.0) fit = "; use --shadows exact";
+        else if (b.mapBytes > 0.0) fit = "; use a coarser --step or --shadows exact";
         throw InputError(res + (s.dense ? " --dense" : "") + ": " + why + fit);
     }
     if (b.samples > kMaxRenderSamples) {

@@ -17,12 +17,12 @@ namespace zeta {
 /// @brief The estimate: bytes of each large allocation and an upper bound on samples.
 struct RenderBudget {
     std::uint64_t pixels = 0;  ///< held by the image (a crop's only)
-    double imageBytes = 0.0, denseBytes = 0.0, brickBytes = 0.0, cacheBytes = 0.0;
+    double imageBytes = 0.0, denseBytes = 0.0, brickBytes = 0.0, cacheBytes = 0.0, mapBytes = 0.0;
     /// Primary samples if every ray crossed the support box's diagonal (times the shadow
     /// samples of a diagonal per light with exact shadows).
     double samples = 0.0;
 
-    double bytes() const { return imageBytes + denseBytes + brickBytes + cacheBytes; }
+    double bytes() const { return imageBytes + denseBytes + brickBytes + cacheBytes + mapBytes; }
 };
 
 /// @brief The budget of rendering @a scene with @a s into an image of @a layers AOV channels.

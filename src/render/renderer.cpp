@@ -6,6 +6,7 @@
 #include "render/kernels.h"
 #include "render/render_budget.h"
 #include "render/shadow_cache.h"
+#include "render/shadow_map.h"
 #include "scene/blackbody.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
@@ -128,6 +129,7 @@ struct FrameResources {
     std::unique_ptr<DenseGrid> denseDensity, denseField;
     std::unique_ptr<LeafBricks> densityBricks, fieldBricks;
     std::vector<std::unique_ptr<LazyVoxelCache>> caches;
+    std::vector<std::unique_ptr<ShadowMap>> maps;
 };
 
 /// The frame: camera, image with its AOV layers and the lattice, in the density grid's index space.
@@ -235,8 +237,9 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
     std::vector<const openvdb::FloatGrid*> spanGrids{&density};
     if (c.field) spanGrids.push_back(c.field);
     const bool cached = effects.lights && s.shadows == ShadowMode::Cache;
+    const bool mapped = effects.lights && s.shadows == ShadowMode::Map;
     control.check();
-    if (!s.dense || cached) r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
+    if (!s.dense || cached || mapped) r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
     control.check();
     if (s.dense) {
         // The voxels the samplers can read inside the support box, plus their stencil reach.
@@ -257,12 +260,32 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
         // Lights meet a non-zero background: the gaps' in-scattering varies, so walk them.
         c.wholeRays = effects.lights && c.backgroundDensity != 0.0;
     }
-    if (!cached || r.topology->empty()) return;
+    if ((!cached && !mapped) || r.topology->empty()) return;
+    if (mapped && c.backgroundDensity != 0.0) {
+        // Why refuse: the sweep takes the density outside the mask's blocks to be zero.
+        throw InputError("--shadows map: grid '" + density.getName() +
+                         "' has a non-zero background density; use --shadows exact");
+    }
     for (IndexLight& l : c.lights) {
         if (!l.directional) continue;
-        l.cache = int(r.caches.size());
-        r.caches.push_back(makeShadowCache(*r.topology));
-        c.shadowCaches.push_back(r.caches.back().get());
+        l.cache = int(c.shadowCaches.size());
+        if (cached) {
+            r.caches.push_back(makeShadowCache(*r.topology));
+            c.shadowCaches.push_back(r.caches.back().get());
+            c.shadowMaps.push_back(nullptr);
+        } else {
+            // The map's nodes as far apart as the primary samples that read it (across the
+            // light) and at the finer of the two steps along it: its error then falls with the
+            // step like the march's own. Why not the shadow step along: at 1 voxel its own
+            // quadrature error doubled the map's difference from exact shadows on smoke_lit.json.
+            control.check();
+            const double perWorld = l.toLightIndex.length();
+            const double across = c.dt * perWorld, along = std::min(c.dt, c.shadowDt) * perWorld;
+            r.maps.push_back(s.dense ? sweepShadowMap(*r.denseDensity, *r.topology, l.toLightIndex, across, along)
+                                     : sweepShadowMap(*r.densityBricks, *r.topology, l.toLightIndex, across, along));
+            c.shadowCaches.push_back(nullptr);
+            c.shadowMaps.push_back(r.maps.back().get());
+        }
     }
 }
 
@@ -281,6 +304,7 @@ sideMemoryOf(RenderStats& stats, const FrameResources& r)
         if (dense) stats.denseBytes += dense->voxelCount() * sizeof(float);
     }
     for (const auto& cache : r.caches) stats.shadowCacheBytes += cache->blockCount() * LazyVoxelCache::kBlockVoxels * sizeof(float);
+    for (const auto& map : r.maps) stats.shadowMapBytes += map->memoryBytes();
 }
 
 /// The kernel of the effect set, run over every pixel.

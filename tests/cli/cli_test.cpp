@@ -388,6 +388,9 @@ const std::vector<BadOptionCase> kBadOptions{
     {"UnknownOption", {"--bogus"}, "--bogus"},
     {"UnknownSampler", {"--sampler", "cubic"}, "--sampler: cubic"},
     {"UnknownQuadrature", {"--quadrature", "simpson"}, "--quadrature: simpson"},
+    {"UnknownShadows", {"--shadows", "maps"}, "--shadows: maps is not one of exact, cache or map"},
+    {"ShadowMapWithTheVdbRenderModel", {"--model", "vdb_render", "--shadows", "map"},
+     "--shadows map is not a mode of --model vdb_render"},
     {"OptionWithoutValue", {"--step"}, "--step"},
 };
 

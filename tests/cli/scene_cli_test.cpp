@@ -206,6 +206,28 @@ TEST_F(SceneCli, CliOptionsOverrideTheSceneFile)
     EXPECT_NE(statsLine(r.out, "effects").find("single scattering"), std::string::npos) << r;
 }
 
+/// The lit scene as it ships, its shadows from the map against exact shadow rays at the same
+/// steps (shadow step = step, as zeta study runs them): the bound on the image, with
+/// no shadow ray marched and the map's memory in --stats.
+TEST_F(SceneCli, ShadowMapOfTheLitSmokeMatchesExactShadowsAtTheSameSteps)
+{
+    const std::string scene = std::string(ZETA_SOURCE_DIR) + "/assets/scenes/smoke_lit.json";
+    const std::string exact = outPath("exact.exr"), mapped = outPath("map.exr");
+    expectSuccess(runZeta({"render", scene, "-o", exact, "--res", "160x120", "--shadow-step", "0.5"}));
+    const RunResult r = runZeta({"render", scene, "-o", mapped, "--res", "160x120", "--shadow-step", "0.5", "--shadows",
+                                 "map", "--stats"});
+    expectSuccess(r);
+    EXPECT_EQ(shadowSamples(r.out), 0) << r;
+    EXPECT_NE(statsLine(r.out, "side data").find("shadow maps "), std::string::npos) << r;
+    EXPECT_EQ(statsLine(r.out, "side data").find("shadow maps 0.0"), std::string::npos) << r;
+    const Image image = readExr(mapped);
+    EXPECT_EQ(metadataValue(image, "zeta:shadows").rfind("map", 0), 0u) << metadataValue(image, "zeta:shadows");
+    const ImageDifference d = compareImages(readExr(exact), image);
+    ASSERT_TRUE(d.sameSize);
+    EXPECT_LE(d.rms, 5e-4) << d.describe();
+    EXPECT_GT(channelMean(image, 3), kMinMeanAlpha) << "the plume is in view";
+}
+
 // ---------------------------------------------------------------------------------------
 // Bad scene files: one line naming the file and where in it, nothing written
 

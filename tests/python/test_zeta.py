@@ -173,6 +173,10 @@ def test_a_choice_is_read_from_the_one_option_table():
     with pytest.raises(zeta.InputError, match="quadrature: simpson is not one of riemann, max, linear or exact"):
         zeta.render(grid, quadrature="simpson")
     zeta.render(grid, res=(8, 6), quadrature="linear", zeta="exact")
+    with pytest.raises(zeta.InputError, match="shadows: maps is not one of exact, cache or map"):
+        zeta.render(grid, shadows="maps")
+    with pytest.raises(zeta.InputError, match="shadows: map is not a mode of model='vdb_render'"):
+        zeta.render(grid, model="vdb_render", shadows="map")
 
 
 def test_fov_with_ortho_is_refused_as_on_the_command_line():

@@ -257,8 +257,6 @@ TEST(Effects, OtherRulesRefuseLitScenes)
     EXPECT_THROW(render(scene, s), InputError);
 }
 
-/// The shadow cache holds D at voxel centres and interpolates it; on the box D is linear in
-/// y, so the centre pixel is the exact shadow's.
 /// A colour grid constant at c (background c too) scales each channel of the scattered light
 /// and of the emission by c.
 TEST(Effects, ColourGridTintsScatteringAndEmission)
@@ -321,6 +319,8 @@ TEST(Effects, ColourGridWithNothingToTintRunsNoTint)
     EXPECT_EQ(render(scene, orthoDown()).stats.effects, "absorption");
 }
 
+/// The shadow cache holds D at voxel centres and interpolates it; on the box D is linear in
+/// y, so the centre pixel is the exact shadow's.
 TEST(Effects, ShadowCacheMatchesExactShadowsWhereDIsLinear)
 {
     VolumeScene scene = boxScene();
@@ -339,6 +339,44 @@ TEST(Effects, ShadowCacheMatchesExactShadowsWhereDIsLinear)
     EXPECT_LT(cachedBig, 3 * cached.stats.shadowSamples / 2);
     s.shadows = ShadowMode::Exact;
     EXPECT_GT(render(scene, s).stats.shadowSamples, 8 * exact.stats.shadowSamples);
+}
+
+/// The shadow map holds D on a lattice along the light and blends it; on the box D is linear
+/// in y, so the centre pixel is the exact shadow's, and no shadow ray is marched at all. The
+/// map's memory is the side data --stats reports.
+TEST(Effects, ShadowMapMatchesExactShadowsWhereDIsLinearAndMarchesNothing)
+{
+    VolumeScene scene = boxScene();
+    scene.medium.sigmaS = Vec3d(0.1);
+    scene.lights = {lightFromAbove(2.0)};
+    RenderSettings s = orthoDown();
+    const RenderResult exact = render(scene, s);
+    s.shadows = ShadowMode::Map;
+    const RenderResult mapped = render(scene, s);
+    EXPECT_NEAR(centrePixel(mapped)[0], centrePixel(exact)[0], 1e-5 * centrePixel(exact)[0]);
+    EXPECT_EQ(mapped.stats.shadowSamples, 0u);
+    EXPECT_GT(exact.stats.shadowSamples, 0u);
+    EXPECT_GT(mapped.stats.shadowMapBytes, 0u);
+    EXPECT_EQ(exact.stats.shadowMapBytes, 0u);
+}
+
+TEST(Effects, ShadowMapRefusesANonZeroBackgroundDensity)
+{
+    test::initOpenVdb();
+    auto grid = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {15, 15, 15}), 1.0f);
+    grid->tree().root().setBackground(0.01f, /*updateChildNodes=*/true);
+    VolumeScene scene{test::volumeOf(grid)};
+    scene.medium.sigmaS = Vec3d(0.1);
+    scene.lights = {lightFromAbove(2.0)};
+    RenderSettings s = orthoDown();
+    s.shadows = ShadowMode::Map;
+    try {
+        render(scene, s);
+        ADD_FAILURE() << "a map was swept over a non-zero background";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("--shadows map: grid"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("non-zero background"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Effects, AovLayersAddUpToTheImage)
@@ -406,10 +444,10 @@ TEST(Effects, DepthLayerMarksHalfOpacity)
     EXPECT_NEAR(layer(r, "depth_mean.Z")[pixel], entry + mean, 0.05);
 }
 
-TEST(Effects, LitSparseEqualsDenseForBothShadowModes)
+TEST(Effects, LitSparseEqualsDenseForEveryShadowMode)
 {
     test::initOpenVdb();
-    for (const ShadowMode mode : {ShadowMode::Exact, ShadowMode::Cache}) {
+    for (const ShadowMode mode : {ShadowMode::Exact, ShadowMode::Cache, ShadowMode::Map}) {
         for (const SamplerKind sampler : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
             VolumeScene scene{test::volumeOf(test::sparseIslands(7))};
             scene.medium.sigmaA = Vec3d(0.05, 0.1, 0.2);
@@ -431,7 +469,7 @@ TEST(Effects, LitSparseEqualsDenseForBothShadowModes)
             for (std::size_t k = 0; k < sparse.image.rgba.size(); ++k) {
                 worst = std::max(worst, double(std::abs(sparse.image.rgba[k] - dense.image.rgba[k])));
             }
-            EXPECT_LE(worst, 1e-6) << (mode == ShadowMode::Cache ? "cache " : "exact ")
+            EXPECT_LE(worst, 1e-6) << nameOf(mode) << " "
                                    << (sampler == SamplerKind::Nearest ? "nearest" : "trilinear");
             EXPECT_GT(sparse.stats.shadowSamples, 0u);
         }

@@ -77,6 +77,33 @@ TEST(RenderBudget, TheEstimateNamesEachPartAgainstAGivenMemory)
     }
 }
 
+/// The shadow map's memory grows as 1/step^3: one far too fine for the machine is refused before
+/// any allocation, naming the map and what would fit; the default step's estimate is near the
+/// map's size (--stats: 119 MiB for smoke1, 3117 leaves).
+TEST(RenderBudget, AShadowMapOverTheMachinesMemoryIsRefusedWithACoarserStep)
+{
+    initOpenVdb();
+    VolumeScene scene{volumeOf(fogSphere(10.0f, openvdb::Vec3f(0.0f), 0.5f))};
+    scene.medium.sigmaS = openvdb::Vec3d(1.0);
+    Light sun;
+    sun.direction = openvdb::Vec3d(0.0, 1.0, 0.0);
+    scene.lights = {sun};
+    RenderSettings s;
+    s.shadows = ShadowMode::Map;
+    const RenderBudget fine = estimateBudget(scene, s, 0);
+    const double leaves = double(scene.density.grid().tree().leafCount());
+    EXPECT_NEAR(fine.mapBytes / leaves, 512.0 * 8.0 * 1.5 * 729.0 / 512.0 * 4.0, 1.0);
+    s.stepVoxels = 0.01;
+    const RenderBudget tiny = estimateBudget(scene, s, 0);
+    try {
+        checkBudget(tiny, s, std::uint64_t(1) << 34);
+        FAIL() << "a 16 GiB machine fitted " << tiny.bytes() << " bytes";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("shadow maps"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("use a coarser --step or --shadows exact"), std::string::npos) << e.what();
+    }
+}
+
 TEST(RenderBudget, AbsurdStepsAreRefusedWithAStepThatWouldFit)
 {
     initOpenVdb();

@@ -497,7 +497,7 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
         {withVolume(R"("render": {"zeta": "fast"})"),
          R"(scene.json: render.zeta: expected one of "table", "exact", got "fast")"},
         {withVolume(R"("render": {"shadows": "soft"})"),
-         R"(scene.json: render.shadows: expected one of "exact", "cache", got "soft")"},
+         R"(scene.json: render.shadows: expected one of "exact", "cache", "map", got "soft")"},
         {withVolume(R"("render": {"background": [0, 0, -1]})"),
          "scene.json: render.background[2]: -1 is out of range [0, inf)"},
         // outputs

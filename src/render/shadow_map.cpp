@@ -1,0 +1,278 @@
+#include "render/shadow_map.h"
+
+#include "core/parallel_for.h"
+#include "render/render_budget.h"
+#include "vdb/dense_grid.h"
+#include "vdb/leaf_bricks.h"
+#include "vdb/leaf_occupancy.h"
+#include "zeta/error.h"
+
+#include <tbb/blocked_range.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <sstream>
+
+#include <sys/mman.h>
+
+namespace zeta {
+
+namespace {
+
+/// The voxels of the density tree itself, for a sweep with no bricks or dense copy at hand.
+struct TreeSweepVoxels {
+    explicit TreeSweepVoxels(const openvdb::FloatTree& tree) : acc(tree) {}
+    float value(const openvdb::Coord& ijk) { return acc.getValue(ijk); }
+    void stencil(const openvdb::Coord& c, float v[8]) { cornerValues(*this, c, v); }
+    openvdb::tree::ValueAccessor<const openvdb::FloatTree> acc;
+};
+
+/// floor(n / d) for d > 0, negative n included.
+int
+floorDiv(int n, int d)
+{
+    return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
+
+/// How far past a mask block's box (index units) a sample may still ask for its D: the nearest
+/// rule's half voxel, rounded up to a whole one.
+constexpr double kSampleReach = 1.0;
+
+/// Largest lattice coordinate the block arithmetic takes (int nodes, with room to spare).
+constexpr double kMaxLatticeCoordinate = double(1 << 30);
+
+/// The blocks of lattice whose cells an index box reaches: per axis [lo, hi], taking in the
+/// block before each, whose apron holds the box's first nodes (a line of the sweep on that
+/// apron must see the density there too).
+/// @throws InputError for a box whose lattice coordinates pass kMaxLatticeCoordinate (a grid
+/// far from the origin at a fine step)
+std::array<int, 6>
+blocksOfBox(const ShadowMap& map, const openvdb::BBoxd& box)
+{
+    openvdb::Vec3d lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (int k = 0; k < 8; ++k) {
+        const openvdb::Vec3d corner((k & 1) ? box.max().x() : box.min().x(), (k & 2) ? box.max().y() : box.min().y(),
+                                    (k & 4) ? box.max().z() : box.min().z());
+        const openvdb::Vec3d q = map.latticeOf(corner);
+        lo = openvdb::math::minComponent(lo, q);
+        hi = openvdb::math::maxComponent(hi, q);
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (!(std::abs(lo[a]) < kMaxLatticeCoordinate && std::abs(hi[a]) < kMaxLatticeCoordinate)) {
+            throw InputError("--shadows map: the volume lies too far from the index origin for a map at this step; "
+                             "use a coarser --step or --shadows exact");
+        }
+    }
+    std::array<int, 6> r;
+    for (int a = 0; a < 3; ++a) {
+        r[a] = floorDiv(int(std::floor(lo[a])) - 1, ShadowMap::kBlockNodes);
+        r[a + 3] = floorDiv(int(std::floor(hi[a])) + 1, ShadowMap::kBlockNodes);
+    }
+    return r;
+}
+
+/// The boxes (index space, widened by kSampleReach) of the mask's leaves and active tiles.
+std::vector<openvdb::BBoxd>
+maskBoxes(const openvdb::BoolTree& mask)
+{
+    std::vector<openvdb::BBoxd> boxes;
+    boxes.reserve(mask.leafCount());
+    const auto widened = [](const openvdb::CoordBBox& b) {
+        return openvdb::BBoxd(b.min().asVec3d() - openvdb::Vec3d(kSampleReach),
+                              b.max().asVec3d() + openvdb::Vec3d(1.0 + kSampleReach));
+    };
+    for (auto leaf = mask.cbeginLeaf(); leaf; ++leaf) boxes.push_back(widened(leaf->getNodeBoundingBox()));
+    auto tile = mask.cbeginValueOn();
+    tile.setMaxDepth(tile.getLeafDepth() - 1);  // tiles only: the leaves' voxels are above
+    for (; tile; ++tile) {
+        if (tile.isTileValue()) boxes.push_back(widened(tile.getBoundingBox()));
+    }
+    return boxes;
+}
+
+/// Down one line of nodes (a, b) of a column of blocks, from the light's side: D at each node
+/// by the midpoint rule, one density sample halfway to the node before. Midpoints in blocks
+/// not stored hold no density (the blocks stored cover every box of the mask), so across a
+/// gap D carries over unchanged. Why the midpoint rule, as the shadow march has: on a face of
+/// nearest voxels that falls on a node, the trapezoid rule would count half of the step.
+template <typename SamplerT>
+void
+sweepLine(const ShadowMap& map, SamplerT& density, const LeafOccupancy* occupancy, int a, int b,
+          const std::vector<std::pair<int, float*>>& column, int ia, int ib)
+{
+    constexpr int N = ShadowMap::kBlockNodes, S = ShadowMap::kBlockSide;
+    const double h = map.worldSpacing();
+    double D = 0.0;
+    for (const auto& [block, values] : column) {
+        float* line = values + (ia * S + ib) * S;
+        line[N] = float(D);
+        for (int ic = N - 1; ic >= 0; --ic) {
+            const openvdb::Vec3d p = map.indexOf(openvdb::Vec3d(a, b, block * N + ic + 0.5));
+            // The voxel whose block decides: the sampler's cell corner (trilinear: the mask's
+            // apron holds every cell that touches a value) or its nearest voxel.
+            const openvdb::Coord decides = SamplerT::kind == SamplerKind::Trilinear ? trilinearCell(p) : nearestVoxel(p);
+            if (!occupancy || occupancy->occupied(decides)) D += h * density(p);
+            line[ic] = float(D);
+        }
+    }
+}
+
+} // namespace
+
+void
+ShadowMap::FreeValues::operator()(float* p) const
+{
+    std::free(p);
+}
+
+std::unique_ptr<float[], ShadowMap::FreeValues>
+ShadowMap::allocateValues(std::size_t count)
+{
+    constexpr std::size_t kHugePage = std::size_t(2) << 20;
+    const std::size_t bytes = (count * sizeof(float) + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, bytes);
+    if (!p) throw std::bad_alloc();
+    ::madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without huge pages it works the same
+    return std::unique_ptr<float[], FreeValues>(static_cast<float*>(p));
+}
+
+ShadowMap::ShadowMap(const openvdb::Vec3d& toLightIndex, double across, double along)
+    : mAcross(across), mAlong(along), mInvAcross(1.0 / across), mInvAlong(1.0 / along),
+      mWorldAlong(along / toLightIndex.length())
+{
+    mW = toLightIndex / toLightIndex.length();
+    // u: w crossed with the index axis least along it; v completes the right-handed frame.
+    openvdb::Vec3d axis(0.0);
+    const openvdb::Vec3d a(std::abs(mW[0]), std::abs(mW[1]), std::abs(mW[2]));
+    axis[a[0] <= a[1] && a[0] <= a[2] ? 0 : (a[1] <= a[2] ? 1 : 2)] = 1.0;
+    mU = mW.cross(axis);
+    mU.normalize();
+    mV = mW.cross(mU);
+}
+
+namespace detail {
+
+/// sweepShadowMap over any voxel source: @a voxels is copied into each task (one accessor or
+/// brick cursor per thread); every source gives the same samples, so the same map.
+template <typename VoxelsT>
+std::unique_ptr<ShadowMap>
+sweepOver(const VoxelsT& voxels, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex, double across,
+          double along)
+{
+    auto map = std::make_unique<ShadowMap>(toLightIndex, across, along);
+    ShadowMap& m = *map;
+    constexpr int N = ShadowMap::kBlockNodes;
+
+    // The blocks each box of the mask reaches, and the table's box around them all.
+    const std::vector<openvdb::BBoxd> boxes = maskBoxes(topology.mask().tree());
+    std::vector<std::array<int, 6>> reach(boxes.size());
+    parallelFor(tbb::blocked_range<std::size_t>(0, boxes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) reach[i] = blocksOfBox(m, boxes[i]);
+    });
+    openvdb::Vec3i lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());
+    for (const auto& r : reach) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], r[a]);
+            hi[a] = std::max(hi[a], r[a + 3]);
+        }
+    }
+    if (reach.empty()) return map;
+    m.mBlockMin = lo;
+    m.mBlockDim = hi - lo + openvdb::Vec3i(1);
+    const double tableBlocks = double(m.mBlockDim[0]) * m.mBlockDim[1] * m.mBlockDim[2];
+    const double memory = double(machineMemoryBytes());
+    const auto tooLarge = [&](double bytes) {
+        std::ostringstream os;
+        os.precision(3);
+        os << "--shadows map: the map toward a light would take " << bytes / double(1ull << 30)
+           << " GiB with nodes " << across << " voxels apart, more than half this machine's memory; use a coarser"
+           << " --step or --shadows exact";
+        return InputError(os.str());
+    };
+    if (tableBlocks * sizeof(std::int32_t) > memory / 2 || tableBlocks >= double(std::numeric_limits<std::int32_t>::max())) {
+        throw tooLarge(tableBlocks * sizeof(std::int32_t));
+    }
+
+    // Mark the blocks, then give each a slot, column by column, in order along w.
+    m.mSlots.assign(std::size_t(tableBlocks), -1);
+    const auto slotIndex = [&](int a, int b, int c) {
+        return (std::size_t(a - lo[0]) * m.mBlockDim[1] + (b - lo[1])) * m.mBlockDim[2] + (c - lo[2]);
+    };
+    for (const auto& r : reach) {
+        for (int a = r[0]; a <= r[3]; ++a) {
+            for (int b = r[1]; b <= r[4]; ++b) {
+                std::int32_t* line = &m.mSlots[slotIndex(a, b, r[2])];
+                std::fill(line, line + (r[5] - r[2] + 1), 0);
+            }
+        }
+    }
+    std::int32_t stored = 0;
+    for (std::int32_t& slot : m.mSlots) {
+        if (slot == 0) slot = stored++;
+    }
+    const double bytes = double(stored) * ShadowMap::kBlockValues * sizeof(float);
+    if (bytes > memory / 2) throw tooLarge(bytes);
+    m.mValueCount = std::size_t(stored) * ShadowMap::kBlockValues;
+    m.mValues = ShadowMap::allocateValues(m.mValueCount);
+    for (int a = 0; a < 3; ++a) {
+        m.mNodeMin[a] = double(lo[a]) * N;
+        m.mNodeEnd[a] = double(hi[a] + 1) * N;
+    }
+
+    // Sweep every column of blocks: its lines from the light's side down, the blocks of the
+    // column from the highest along w.
+    const int columns = m.mBlockDim[0] * m.mBlockDim[1];
+    const LeafOccupancy* occupancy = topology.occupancy();
+    parallelFor(tbb::blocked_range<int>(0, columns), [&](const tbb::blocked_range<int>& r) {
+        std::vector<std::pair<int, float*>> column;
+        TrilinearSampler<VoxelsT> trilinear(voxels);
+        NearestSampler<VoxelsT> nearest(voxels);
+        for (int col = r.begin(); col < r.end(); ++col) {
+            const int a = lo[0] + col / m.mBlockDim[1], b = lo[1] + col % m.mBlockDim[1];
+            column.clear();
+            for (int c = hi[2]; c >= lo[2]; --c) {
+                const std::int32_t slot = m.mSlots[slotIndex(a, b, c)];
+                if (slot >= 0) column.emplace_back(c, m.mValues.get() + std::size_t(slot) * ShadowMap::kBlockValues);
+            }
+            if (column.empty()) continue;
+            for (int ia = 0; ia < ShadowMap::kBlockSide; ++ia) {
+                for (int ib = 0; ib < ShadowMap::kBlockSide; ++ib) {
+                    if (topology.sampler() == SamplerKind::Trilinear) {
+                        sweepLine(m, trilinear, occupancy, a * N + ia, b * N + ib, column, ia, ib);
+                    } else {
+                        sweepLine(m, nearest, occupancy, a * N + ia, b * N + ib, column, ia, ib);
+                    }
+                }
+            }
+        }
+    });
+    return map;
+}
+
+} // namespace detail
+
+std::unique_ptr<ShadowMap>
+sweepShadowMap(const openvdb::FloatTree& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
+               double across, double along)
+{
+    return detail::sweepOver(TreeSweepVoxels(density), topology, toLightIndex, across, along);
+}
+
+std::unique_ptr<ShadowMap>
+sweepShadowMap(const LeafBricks& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
+               double across, double along)
+{
+    return detail::sweepOver(BrickVoxels(density), topology, toLightIndex, across, along);
+}
+
+std::unique_ptr<ShadowMap>
+sweepShadowMap(const DenseGrid& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
+               double across, double along)
+{
+    return detail::sweepOver(DenseVoxels(density), topology, toLightIndex, across, along);
+}
+
+} // namespace zeta

@@ -1,0 +1,203 @@
+#pragma once
+/// @file shadow_map.h
+/// @brief Shadows from a precomputed transmittance map: the density integral toward a
+/// directional light, swept along the light over a lattice aligned with it, then blended
+/// trilinearly at each sample.
+
+#include "core/convention.h"
+#include "vdb/samplers.h"
+#include "vdb/span_topology.h"
+
+#include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace zeta {
+
+class DenseGrid;
+class LeafBricks;
+class ShadowMap;
+
+namespace detail {
+/// The sweep over any voxel source (shadow_map.cpp instantiates it for those sweepShadowMap takes).
+template <typename VoxelsT>
+std::unique_ptr<ShadowMap> sweepOver(const VoxelsT& voxels, const SpanTopology& topology,
+                                     const openvdb::Vec3d& toLightIndex, double across, double along);
+} // namespace detail
+
+/// @brief D = integral of density ds toward one directional light (world units), on the nodes
+/// of a lattice in the density grid's index space whose third axis points at the light.
+/// @details Node (a, b, c) sits at index point across * (a u + b v) + along * c w, with (u, v, w)
+/// an orthonormal frame of index space and w the direction toward the light. Why two spacings:
+/// along the light D is the density's integral, smooth, and its blend between nodes costs
+/// nothing measurable; across the light D has the density's own detail, and its blend there is
+/// nearly all of the map's error. Nodes are stored in
+/// blocks of 8^3 with an apron (the first nodes of the blocks after, along each axis), so a
+/// lookup reads the eight corners of its cell from one block. Only blocks near the density's
+/// span mask are stored: everywhere else no sample of the render asks.
+class ShadowMap {
+public:
+    /// Nodes a block owns along each axis.
+    static constexpr int kBlockNodes = 8;
+    /// Nodes a block stores along each axis: its own and, as an apron, the next block's first.
+    static constexpr int kBlockSide = kBlockNodes + 1;
+    static constexpr int kBlockValues = kBlockSide * kBlockSide * kBlockSide;
+
+    /// @param toLightIndex index image of the unit world direction toward the light
+    /// @param across node spacing across the light, @param along node spacing along it; index units
+    ShadowMap(const openvdb::Vec3d& toLightIndex, double across, double along);
+
+    /// @brief Lattice coordinates (in nodes) of index point @a p.
+    openvdb::Vec3d latticeOf(const openvdb::Vec3d& p) const
+    {
+        return openvdb::Vec3d(p.dot(mU) * mInvAcross, p.dot(mV) * mInvAcross, p.dot(mW) * mInvAlong);
+    }
+    /// Index point of lattice coordinates @a q.
+    openvdb::Vec3d indexOf(const openvdb::Vec3d& q) const
+    {
+        return (mU * q[0] + mV * q[1]) * mAcross + mW * (q[2] * mAlong);
+    }
+
+    /// @brief D at index point @a p, blended from the eight nodes of its cell; false (and @a D
+    /// untouched) where the map stores no block for that cell.
+    bool depth(const openvdb::Vec3d& p, double& D) const
+    {
+        const openvdb::Vec3d q = latticeOf(p);
+        int n[3];
+        openvdb::Vec3d f;
+        for (int a = 0; a < 3; ++a) {
+            // Why compare before converting: a point far outside the table must not reach an
+            // int conversion that overflows.
+            if (!(q[a] >= mNodeMin[a] && q[a] < mNodeEnd[a])) return false;
+            const double floor = std::floor(q[a]);
+            n[a] = int(floor);
+            f[a] = q[a] - floor;
+        }
+        const std::int32_t slot = blockSlot(n[0] >> 3, n[1] >> 3, n[2] >> 3);
+        if (slot < 0) return false;
+        const float* c = mValues.get() + std::size_t(slot) * kBlockValues + offset(n[0] & 7, n[1] & 7, n[2] & 7);
+        // The corners as trilinearBlend orders them: v[da + 2 db + 4 dc].
+        const float v[8] = {c[0],
+                            c[kStrideA],
+                            c[kStrideB],
+                            c[kStrideA + kStrideB],
+                            c[1],
+                            c[kStrideA + 1],
+                            c[kStrideB + 1],
+                            c[kStrideA + kStrideB + 1]};
+        D = trilinearBlend(v, f);
+        return true;
+    }
+
+    /// World length of one spacing along the light.
+    double worldSpacing() const { return mWorldAlong; }
+    /// Blocks stored.
+    std::size_t blockCount() const { return mValueCount / kBlockValues; }
+    /// Bytes of the blocks and the block table.
+    std::size_t memoryBytes() const
+    {
+        return mValueCount * sizeof(float) + mSlots.size() * sizeof(std::int32_t);
+    }
+
+    /// The sweep (shadow_map.cpp) decides the blocks and fills them.
+    template <typename VoxelsT>
+    friend std::unique_ptr<ShadowMap> detail::sweepOver(const VoxelsT&, const SpanTopology&, const openvdb::Vec3d&,
+                                                        double, double);
+
+private:
+    static constexpr int kStrideB = kBlockSide;
+    static constexpr int kStrideA = kBlockSide * kBlockSide;
+    static int offset(int a, int b, int c) { return a * kStrideA + b * kStrideB + c; }
+
+    std::int32_t blockSlot(int a, int b, int c) const
+    {
+        const int i = a - mBlockMin[0], j = b - mBlockMin[1], k = c - mBlockMin[2];
+        if (i < 0 || j < 0 || k < 0 || i >= mBlockDim[0] || j >= mBlockDim[1] || k >= mBlockDim[2]) return -1;
+        return mSlots[(std::size_t(i) * mBlockDim[1] + j) * mBlockDim[2] + k];
+    }
+
+    openvdb::Vec3d mU, mV, mW;  ///< the frame, index space; w toward the light
+    double mAcross, mAlong, mInvAcross, mInvAlong, mWorldAlong;
+    openvdb::Vec3i mBlockMin{0}, mBlockDim{0};  ///< the block table's box, in blocks
+    openvdb::Vec3d mNodeMin{0.0}, mNodeEnd{0.0};  ///< lattice coordinates the table covers
+    std::vector<std::int32_t> mSlots;  ///< per block of the table: its slot in mValues, or -1
+    /// Frees what allocateValues took.
+    struct FreeValues {
+        void operator()(float* p) const;
+    };
+    /// @a count floats, uninitialized, in huge pages where the kernel gives them. Why: every
+    /// value is written by the sweep, and zeroing them first took a fifth of its time; faulting
+    /// in the pages 4 KiB at a time took a tenth.
+    static std::unique_ptr<float[], FreeValues> allocateValues(std::size_t count);
+
+    /// kBlockValues per stored block.
+    std::unique_ptr<float[], FreeValues> mValues;
+    std::size_t mValueCount = 0;
+};
+
+/// @brief The map of one directional light over the blocks of lattice the span mask of
+/// @a topology touches: down every line of nodes parallel to the light, from the light's
+/// side, D grows by the midpoint rule over the density between the nodes (O(nodes), no ray per
+/// node). Runs on all threads, one column of blocks per task; the same map for any thread count.
+/// Samples between nodes in blocks the mask does not occupy are skipped: the density is zero there.
+/// @param density the density the render samples, through the tree, its leaf bricks or its dense
+/// copy (the same samples, so the same map), with the render's sampler (that of @a topology)
+/// @param across, @param along node spacings across and along the light, index units
+/// @throws InputError if the block table would not fit in memory (a step too fine for the volume)
+std::unique_ptr<ShadowMap> sweepShadowMap(const openvdb::FloatTree& density, const SpanTopology& topology,
+                                          const openvdb::Vec3d& toLightIndex, double across, double along);
+std::unique_ptr<ShadowMap> sweepShadowMap(const LeafBricks& density, const SpanTopology& topology,
+                                          const openvdb::Vec3d& toLightIndex, double across, double along);
+std::unique_ptr<ShadowMap> sweepShadowMap(const DenseGrid& density, const SpanTopology& topology,
+                                          const openvdb::Vec3d& toLightIndex, double across, double along);
+
+/// @brief D toward a directional light from its map, or by its exact shadow march where the
+/// map stores nothing; per thread.
+/// @tparam MarcherT ShadowMarcher over the render's density sampler and spans
+template <typename MarcherT>
+class MappedShadowDepth {
+public:
+    /// @param box the support box (index space); @param sampler the density's
+    /// @param stopDepth D past which the light counts as blocked, as the march's
+    MappedShadowDepth(const ShadowMap& map, MarcherT marcher, const openvdb::Vec3d& toLightIndex,
+                      const openvdb::BBoxd& box, SamplerKind sampler, double stopDepth)
+        : mMap(&map), mMarcher(std::move(marcher)), mToLight(toLightIndex), mStopDepth(stopDepth),
+          mClamp(sampler == SamplerKind::Nearest)
+    {
+        // Nearest voxels end in a jump: a blend across the medium's face would mix the D of
+        // the empty lines outside into samples just inside. Their D continues from the value
+        // voxels' centres instead (as the shadow cache's does).
+        if (mClamp) mInside = openvdb::BBoxd(box.min() + openvdb::Vec3d(0.5), box.max() - openvdb::Vec3d(0.5));
+    }
+
+    /// D at index point @a p.
+    double operator()(const openvdb::Vec3d& p)
+    {
+        openvdb::Vec3d q = p;
+        if (mClamp) {
+            for (int a = 0; a < 3; ++a) q[a] = std::clamp(q[a], mInside.min()[a], mInside.max()[a]);
+        }
+        double D;
+        if (!mMap->depth(q, D)) return mMarcher.depth(p, mToLight, std::numeric_limits<double>::infinity(), mSamples);
+        return D > mStopDepth ? std::numeric_limits<double>::infinity() : D;
+    }
+
+    /// Density samples its fallback marches took.
+    std::uint64_t samples() const { return mSamples; }
+
+private:
+    const ShadowMap* mMap;
+    MarcherT mMarcher;
+    openvdb::Vec3d mToLight;
+    double mStopDepth;
+    bool mClamp;
+    openvdb::BBoxd mInside;
+    std::uint64_t mSamples = 0;
+};
+
+} // namespace zeta

@@ -1,0 +1,191 @@
+#include "render/arena.h"
+#include "render/shadow_map.h"
+#include "integrate/shadow_march.h"
+#include "support/test_volumes.h"
+#include "support/tree_voxels.h"
+#include "vdb/density_volume.h"
+#include "vdb/span_topology.h"
+#include "zeta/error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace zeta {
+namespace shadow_map_test {
+
+using openvdb::Vec3d;
+
+/// The reference: the exact shadow march over every sample of the tree at a step far finer
+/// than any map's spacing, with the render's trilinear sampler.
+using ReferenceMarcher = ShadowMarcher<TrilinearSampler<TreeVoxels>, DenseSpans>;
+/// A step (voxels) whose midpoint rule is far within the maps' errors (theirs at spacing 1/2 are
+/// near 3e-2 on the plume; this one's, second order too, 1/100 of that).
+constexpr double kReferenceStep = 0.05;
+
+ReferenceMarcher
+referenceMarcher(const openvdb::FloatGrid& grid, double step = kReferenceStep)
+{
+    openvdb::CoordBBox voxels = grid.evalActiveVoxelBoundingBox();
+    voxels.expand(2);
+    const openvdb::BBoxd box(voxels.min().asVec3d(), voxels.max().asVec3d());
+    return ReferenceMarcher(TrilinearSampler<TreeVoxels>(TreeVoxels(grid.tree())), DenseSpans(), box, step, 0.0,
+                            std::numeric_limits<double>::infinity());
+}
+
+/// Points spread over the leaves of @a grid (where samples ask the map), from a fixed seed.
+std::vector<Vec3d>
+pointsIn(const openvdb::FloatGrid& grid, int count)
+{
+    std::vector<openvdb::Coord> origins;
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) origins.push_back(leaf->origin());
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<std::size_t> anyLeaf(0, origins.size() - 1);
+    std::uniform_real_distribution<double> within(0.0, 8.0);
+    std::vector<Vec3d> points;
+    for (int k = 0; k < count; ++k) {
+        const openvdb::Coord o = origins[anyLeaf(rng)];
+        points.push_back(o.asVec3d() + Vec3d(within(rng), within(rng), within(rng)));
+    }
+    return points;
+}
+
+/// The root-mean-square difference of the map's D from the reference's at @a points.
+double
+rmsAgainstReference(const ShadowMap& map, ReferenceMarcher& reference, const Vec3d& toLight,
+                    const std::vector<Vec3d>& points)
+{
+    double sum = 0.0;
+    std::uint64_t samples = 0;
+    for (const Vec3d& p : points) {
+        double D = 0.0;
+        EXPECT_TRUE(map.depth(p, D)) << p;
+        const double exact = reference.depth(p, toLight, std::numeric_limits<double>::infinity(), samples);
+        sum += (D - exact) * (D - exact);
+    }
+    return std::sqrt(sum / double(points.size()));
+}
+
+TEST(ShadowMap, HoldsTheDepthThroughAHomogeneousBoxAtAnObliqueLight)
+{
+    test::initOpenVdb();
+    const auto box = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {23, 23, 23}), 1.0f);
+    const SpanTopology topology(*box, SamplerKind::Trilinear);
+    const Vec3d toLight = Vec3d(1.0, 2.0, 3.0).unit();
+    auto reference = referenceMarcher(*box);
+    // Deep inside, D is linear in every direction: only the lines' midpoint rule across the
+    // box's one-voxel trilinear face is left, O(spacing^2) of a D near 15.
+    const Vec3d centre(11.5);
+    std::uint64_t samples = 0;
+    const double exact = reference.depth(centre, toLight, std::numeric_limits<double>::infinity(), samples);
+    const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
+    double D = 0.0;
+    ASSERT_TRUE(map->depth(centre, D));
+    EXPECT_NEAR(D, exact, 2e-3);
+    // Near the faces the lines graze the box's edges, where D has a kink across the light: the
+    // blend's error there halves at least with the spacing.
+    const std::vector<Vec3d> points = pointsIn(*box, 400);
+    const double coarse = rmsAgainstReference(*map, reference, toLight, points);
+    const double fine = rmsAgainstReference(*sweepShadowMap(box->tree(), topology, toLight, 0.25, 0.25), reference,
+                                            toLight, points);
+    EXPECT_LT(coarse, 0.03);
+    EXPECT_LT(fine, coarse / 2.0) << coarse << " " << fine;
+}
+
+TEST(ShadowMap, ConvergesOnTheSmokePlumeAsTheSpacingFalls)
+{
+    test::initOpenVdb();
+    const DensityVolume smoke =
+        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
+    const openvdb::FloatGrid& grid = smoke.grid();
+    const SpanTopology topology(grid, SamplerKind::Trilinear);
+    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(-1.0, 1.0, 1.0).unit());
+    auto reference = referenceMarcher(grid, kReferenceStep * smoke.minVoxelSize());
+    const std::vector<Vec3d> points = pointsIn(grid, 1000);
+    std::vector<double> rms;
+    for (const double spacing : {2.0, 1.0, 0.5}) {
+        const auto map = sweepShadowMap(grid.tree(), topology, toLight, spacing, spacing);
+        rms.push_back(rmsAgainstReference(*map, reference, toLight, points));
+    }
+    // Second order where the density is smooth; at least first order across its edges.
+    EXPECT_LT(rms[1], rms[0] / 2.0) << rms[0] << " " << rms[1];
+    EXPECT_LT(rms[2], rms[1] / 2.0) << rms[1] << " " << rms[2];
+}
+
+TEST(ShadowMap, IsTheSameForAnyThreadCount)
+{
+    test::initOpenVdb();
+    const auto grid = test::sparseIslands(5);
+    const SpanTopology topology(*grid, SamplerKind::Trilinear);
+    const Vec3d toLight = Vec3d(-0.3, 1.0, 0.2).unit();
+    const auto one = runInArena(1, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
+    const auto two = runInArena(2, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
+    ASSERT_EQ(one->blockCount(), two->blockCount());
+    for (const Vec3d& p : pointsIn(*grid, 5000)) {
+        double a = 0.0, b = 0.0;
+        ASSERT_TRUE(one->depth(p, a)) << p;
+        ASSERT_TRUE(two->depth(p, b)) << p;
+        EXPECT_EQ(a, b) << p;
+    }
+}
+
+TEST(ShadowMap, PointsItDoesNotCoverMarchExactly)
+{
+    test::initOpenVdb();
+    const auto box = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {7, 7, 7}), 2.0f);
+    const SpanTopology topology(*box, SamplerKind::Trilinear);
+    const Vec3d toLight(0.0, 0.0, 1.0);
+    const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
+    // Far below the box, in the light's path through it: no block there, so the march runs.
+    const Vec3d below(3.5, 3.5, -40.0);
+    double D = 0.0;
+    EXPECT_FALSE(map->depth(below, D));
+    const openvdb::BBoxd support(Vec3d(-1.0), Vec3d(8.0));
+    MappedShadowDepth<ReferenceMarcher> mapped(*map, referenceMarcher(*box, 0.5), toLight, support,
+                                               SamplerKind::Trilinear, std::numeric_limits<double>::infinity());
+    ReferenceMarcher marcher = referenceMarcher(*box, 0.5);
+    std::uint64_t samples = 0;
+    EXPECT_EQ(mapped(below), marcher.depth(below, toLight, std::numeric_limits<double>::infinity(), samples));
+    EXPECT_EQ(mapped.samples(), samples);
+    EXPECT_GT(samples, 0u);
+    // Inside, the map answers and nothing is marched.
+    const double inside = mapped(Vec3d(3.5));
+    EXPECT_NEAR(inside, 2.0 * 3.5 + 1.0, 0.05);  // 3.5 voxels of 2, then the trilinear ramp to 0: 1
+    EXPECT_EQ(mapped.samples(), samples);
+    // Past the stop depth the light is blocked, as the march says it.
+    MappedShadowDepth<ReferenceMarcher> stopped(*map, referenceMarcher(*box, 0.5), toLight, support,
+                                                SamplerKind::Trilinear, 1.0);
+    EXPECT_EQ(stopped(Vec3d(3.5)), std::numeric_limits<double>::infinity());
+}
+
+TEST(ShadowMap, AnEmptyMaskStoresNothingAndAnswersNowhere)
+{
+    test::initOpenVdb();
+    const auto empty = openvdb::FloatGrid::create(0.0f);
+    const SpanTopology topology(*empty, SamplerKind::Trilinear);
+    const auto map = sweepShadowMap(empty->tree(), topology, Vec3d(0.0, 1.0, 0.0), 0.5, 0.5);
+    EXPECT_EQ(map->blockCount(), 0u);
+    double D = 0.0;
+    EXPECT_FALSE(map->depth(Vec3d(0.0), D));
+}
+
+TEST(ShadowMap, AVolumeTooFarFromTheOriginForItsLatticeIsRefused)
+{
+    test::initOpenVdb();
+    auto far = openvdb::FloatGrid::create(0.0f);
+    far->tree().setValue(openvdb::Coord(1 << 29, 0, 0), 1.0f);
+    const SpanTopology topology(*far, SamplerKind::Trilinear);
+    try {
+        sweepShadowMap(far->tree(), topology, Vec3d(1.0, 0.0, 0.0), 0.25, 0.25);
+        ADD_FAILURE() << "a lattice past 2^30 nodes was swept";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("--shadows map: the volume lies too far"), std::string::npos) << e.what();
+    }
+    // At a coarse spacing the same voxel is within reach.
+    EXPECT_GT(sweepShadowMap(far->tree(), topology, Vec3d(1.0, 0.0, 0.0), 4.0, 4.0)->blockCount(), 0u);
+}
+
+} // namespace shadow_map_test
+} // namespace zeta
