@@ -319,18 +319,37 @@ TEST(Effects, ColourGridWithNothingToTintRunsNoTint)
     EXPECT_EQ(render(scene, orthoDown()).stats.effects, "absorption");
 }
 
-/// The shadow cache holds D at voxel centres and interpolates it; on the box D is linear in
-/// y, so the centre pixel is the exact shadow's.
-TEST(Effects, ShadowCacheMatchesExactShadowsWhereDIsLinear)
+/// The box lit from above, whose D is linear in y.
+VolumeScene
+litBox()
 {
     VolumeScene scene = boxScene();
     scene.medium.sigmaS = Vec3d(0.1);
     scene.lights = {lightFromAbove(2.0)};
+    return scene;
+}
+
+/// The lit box with exact shadows and in @a mode, whose centre pixel must be the exact one.
+std::pair<RenderResult, RenderResult>
+litBoxExactAnd(ShadowMode mode)
+{
+    const VolumeScene scene = litBox();
     RenderSettings s = orthoDown();
-    const RenderResult exact = render(scene, s);
+    RenderResult exact = render(scene, s);
+    s.shadows = mode;
+    RenderResult tabulated = render(scene, s);
+    EXPECT_NEAR(centrePixel(tabulated)[0], centrePixel(exact)[0], 1e-5 * centrePixel(exact)[0]) << nameOf(mode);
+    return {std::move(exact), std::move(tabulated)};
+}
+
+/// The shadow cache holds D at voxel centres and interpolates it; on the box D is linear in
+/// y, so the centre pixel is the exact shadow's.
+TEST(Effects, ShadowCacheMatchesExactShadowsWhereDIsLinear)
+{
+    const auto [exact, cached] = litBoxExactAnd(ShadowMode::Cache);
+    const VolumeScene scene = litBox();
+    RenderSettings s = orthoDown();
     s.shadows = ShadowMode::Cache;
-    const RenderResult cached = render(scene, s);
-    EXPECT_NEAR(centrePixel(cached)[0], centrePixel(exact)[0], 1e-5 * centrePixel(exact)[0]);
     // The cache casts one shadow ray per voxel a sample reaches, once: 9x the pixels over
     // the same voxels take 9x the exact shadow samples, and about as many cached.
     s.width = s.height = 3 * kPixels;
@@ -346,14 +365,7 @@ TEST(Effects, ShadowCacheMatchesExactShadowsWhereDIsLinear)
 /// map's memory is the side data --stats reports.
 TEST(Effects, ShadowMapMatchesExactShadowsWhereDIsLinearAndMarchesNothing)
 {
-    VolumeScene scene = boxScene();
-    scene.medium.sigmaS = Vec3d(0.1);
-    scene.lights = {lightFromAbove(2.0)};
-    RenderSettings s = orthoDown();
-    const RenderResult exact = render(scene, s);
-    s.shadows = ShadowMode::Map;
-    const RenderResult mapped = render(scene, s);
-    EXPECT_NEAR(centrePixel(mapped)[0], centrePixel(exact)[0], 1e-5 * centrePixel(exact)[0]);
+    const auto [exact, mapped] = litBoxExactAnd(ShadowMode::Map);
     EXPECT_EQ(mapped.stats.shadowSamples, 0u);
     EXPECT_GT(exact.stats.shadowSamples, 0u);
     EXPECT_GT(mapped.stats.shadowMapBytes, 0u);
@@ -362,12 +374,10 @@ TEST(Effects, ShadowMapMatchesExactShadowsWhereDIsLinearAndMarchesNothing)
 
 TEST(Effects, ShadowMapRefusesANonZeroBackgroundDensity)
 {
-    test::initOpenVdb();
+    VolumeScene scene = litBox();
     auto grid = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {15, 15, 15}), 1.0f);
     grid->tree().root().setBackground(0.01f, /*updateChildNodes=*/true);
-    VolumeScene scene{test::volumeOf(grid)};
-    scene.medium.sigmaS = Vec3d(0.1);
-    scene.lights = {lightFromAbove(2.0)};
+    scene.density = test::volumeOf(grid);
     RenderSettings s = orthoDown();
     s.shadows = ShadowMode::Map;
     try {
