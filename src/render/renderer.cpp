@@ -277,7 +277,8 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
             // The map's nodes as far apart as the primary samples that read it (across the
             // light) and at the finer of the two steps along it: its error then falls with the
             // step like the march's own. Why not the shadow step along: at 1 voxel its own
-            // quadrature error doubled the map's difference from exact shadows on smoke_lit.json.
+            // quadrature error raised the map's RMSE against exact shadows on smoke_lit.json
+            // from 7.7e-4 to 1.1e-3.
             control.check();
             const double perWorld = l.toLightIndex.length();
             const double across = c.dt * perWorld, along = std::min(c.dt, c.shadowDt) * perWorld;
