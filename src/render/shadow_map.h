@@ -5,6 +5,7 @@
 /// trilinearly at each sample.
 
 #include "core/convention.h"
+#include "core/hot_inline.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
 
@@ -65,7 +66,7 @@ public:
 
     /// @brief D at index point @a p, blended from the eight nodes of its cell; false (and @a D
     /// untouched) where the map stores no block for that cell.
-    bool depth(const openvdb::Vec3d& p, double& D) const
+    ZETA_HOT_INLINE bool depth(const openvdb::Vec3d& p, double& D) const
     {
         const openvdb::Vec3d q = latticeOf(p);
         int n[3];
@@ -114,7 +115,7 @@ private:
     static constexpr int kStrideA = kBlockSide * kBlockSide;
     static int offset(int a, int b, int c) { return a * kStrideA + b * kStrideB + c; }
 
-    std::int32_t blockSlot(int a, int b, int c) const
+    ZETA_HOT_INLINE std::int32_t blockSlot(int a, int b, int c) const
     {
         const int i = a - mBlockMin[0], j = b - mBlockMin[1], k = c - mBlockMin[2];
         if (i < 0 || j < 0 || k < 0 || i >= mBlockDim[0] || j >= mBlockDim[1] || k >= mBlockDim[2]) return -1;
