@@ -222,9 +222,7 @@ vdbRenderOf(Settings& k, VdbRenderSettings& v)
     if (k.take("fov", fov)) v.fov = fov;
     std::string shadows(nameOf(ShadowMode::Exact));
     k.take("shadows", shadows);
-    const ShadowMode mode = parseChoice<ShadowMode>("shadows", shadows);
-    if (mode == ShadowMode::Map) throw InputError("shadows: map is not a mode of model='vdb_render': give exact or cache");
-    v.shadowCache = mode == ShadowMode::Cache;
+    v.shadowCache = vdbRenderShadowCache("shadows", "model='vdb_render'", shadows);
 }
 
 /// The medium and the lights of zeta's model.

@@ -177,6 +177,13 @@ parseChoice(const std::string& where, const std::string& name)
     throw InputError(where + ": " + name + " is not one of " + joinNames(choiceNames<E>()));
 }
 
+/// @brief Whether vdb_render's model is to use its shadow cache, given the shadow mode named
+/// @a name: exact or cache (map is zeta's model's alone).
+/// @throw InputError "WHERE: map is not a mode of MODEL: give exact or cache", or parseChoice's
+/// for a name that is no mode; @a where and @a model are how the front end spells the setting
+/// and the model ("--shadows", "--model vdb_render" on the command line).
+bool vdbRenderShadowCache(const std::string& where, const std::string& model, const std::string& name);
+
 /// @brief The layers a render can add to its EXR beside RGBA, by the names --aov, scene
 /// files and the Python module use:
 /// - transmittance: RGB transmittance of the whole ray (T.R, T.G, T.B);

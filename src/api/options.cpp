@@ -17,6 +17,14 @@ joinNames(const std::vector<std::string>& names, std::string_view last)
 }
 
 bool
+vdbRenderShadowCache(const std::string& where, const std::string& model, const std::string& name)
+{
+    const ShadowMode mode = parseChoice<ShadowMode>(where, name);
+    if (mode == ShadowMode::Map) throw InputError(where + ": map is not a mode of " + model + ": give exact or cache");
+    return mode == ShadowMode::Cache;
+}
+
+bool
 isAovName(std::string_view name)
 {
     for (auto n : kAovNames) {

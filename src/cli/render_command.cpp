@@ -196,9 +196,7 @@ vdbRenderJob(const RenderArgs& a)
     job.model = Model::VdbRender;
     job.vdbRender = vdbRenderSettings(a.vdb, a.step, a.scene.lookat, a.scene.up, a.scene.fov, a.scene.res,
                                       a.scene.threads);
-    const ShadowMode shadows = a.shadows.empty() ? ShadowMode::Exact : parseChoice<ShadowMode>("--shadows", a.shadows);
-    if (shadows == ShadowMode::Map) throw InputError("--shadows map is not a mode of --model vdb_render: give exact or cache");
-    job.vdbRender.shadowCache = shadows == ShadowMode::Cache;
+    job.vdbRender.shadowCache = !a.shadows.empty() && vdbRenderShadowCache("--shadows", "--model vdb_render", a.shadows);
     if (!a.vdb.cacheSpacing.empty() && !job.vdbRender.shadowCache) {
         throw InputError("--shadow-cache-spacing is an option of --shadows cache");
     }

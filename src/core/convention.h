@@ -82,4 +82,14 @@ supportBox(const openvdb::CoordBBox& voxels, SamplerKind kind)
                           voxels.max().asVec3d() + openvdb::Vec3d(pad));
 }
 
+/// @brief Where a table of values at voxel centres (the shadow cache's and map's D) is read:
+/// the support box, less the nearest box's half-voxel fringe, whose outer face belongs to the
+/// empty voxel beyond (a point there reads the value voxels' centres instead).
+inline openvdb::BBoxd
+valueCentreBox(const openvdb::BBoxd& support, SamplerKind kind)
+{
+    if (kind == SamplerKind::Trilinear) return support;
+    return openvdb::BBoxd(support.min() + openvdb::Vec3d(0.5), support.max() - openvdb::Vec3d(0.5));
+}
+
 } // namespace zeta

@@ -37,13 +37,8 @@ public:
     /// @param box the support box (index space); @param sampler the density's
     CachedShadowDepth(LazyVoxelCache& cache, MarcherT marcher, const openvdb::Vec3d& toLightIndex,
                       const openvdb::BBoxd& box, SamplerKind sampler)
-        : mReader(cache), mMarcher(std::move(marcher)), mToLight(toLightIndex), mInside(box)
+        : mReader(cache), mMarcher(std::move(marcher)), mToLight(toLightIndex), mInside(valueCentreBox(box, sampler))
     {
-        // The nearest support box ends half a voxel past the value voxels, on a face that
-        // belongs to the empty voxel beyond: clamp to the value voxels' centres there.
-        if (sampler == SamplerKind::Nearest) {
-            mInside = openvdb::BBoxd(box.min() + openvdb::Vec3d(0.5), box.max() - openvdb::Vec3d(0.5));
-        }
     }
 
     /// D at index point @a p.

@@ -198,13 +198,10 @@ sweepOver(const VoxelsT& voxels, const SpanTopology& topology, const openvdb::Ve
 
     // Mark the blocks, then give each a slot, column by column, in order along w.
     m.mSlots.assign(std::size_t(tableBlocks), -1);
-    const auto slotIndex = [&](int a, int b, int c) {
-        return (std::size_t(a - lo[0]) * m.mBlockDim[1] + (b - lo[1])) * m.mBlockDim[2] + (c - lo[2]);
-    };
     for (const auto& r : reach) {
         for (int a = r[0]; a <= r[3]; ++a) {
             for (int b = r[1]; b <= r[4]; ++b) {
-                std::int32_t* line = &m.mSlots[slotIndex(a, b, r[2])];
+                std::int32_t* line = &m.mSlots[m.tableIndex(a, b, r[2])];
                 std::fill(line, line + (r[5] - r[2] + 1), 0);
             }
         }
@@ -234,7 +231,7 @@ sweepOver(const VoxelsT& voxels, const SpanTopology& topology, const openvdb::Ve
             const int a = lo[0] + col / m.mBlockDim[1], b = lo[1] + col % m.mBlockDim[1];
             column.clear();
             for (int c = hi[2]; c >= lo[2]; --c) {
-                const std::int32_t slot = m.mSlots[slotIndex(a, b, c)];
+                const std::int32_t slot = m.mSlots[m.tableIndex(a, b, c)];
                 if (slot >= 0) column.emplace_back(c, m.mValues.get() + std::size_t(slot) * ShadowMap::kBlockValues);
             }
             if (column.empty()) continue;

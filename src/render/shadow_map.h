@@ -115,11 +115,17 @@ private:
     static constexpr int kStrideA = kBlockSide * kBlockSide;
     static int offset(int a, int b, int c) { return a * kStrideA + b * kStrideB + c; }
 
+    /// Where block (a, b, c), inside the table's box, sits in mSlots.
+    ZETA_HOT_INLINE std::size_t tableIndex(int a, int b, int c) const
+    {
+        return (std::size_t(a - mBlockMin[0]) * mBlockDim[1] + (b - mBlockMin[1])) * mBlockDim[2] + (c - mBlockMin[2]);
+    }
+
     ZETA_HOT_INLINE std::int32_t blockSlot(int a, int b, int c) const
     {
         const int i = a - mBlockMin[0], j = b - mBlockMin[1], k = c - mBlockMin[2];
         if (i < 0 || j < 0 || k < 0 || i >= mBlockDim[0] || j >= mBlockDim[1] || k >= mBlockDim[2]) return -1;
-        return mSlots[(std::size_t(i) * mBlockDim[1] + j) * mBlockDim[2] + k];
+        return mSlots[tableIndex(a, b, c)];
     }
 
     openvdb::Vec3d mU, mV, mW;  ///< the frame, index space; w toward the light
@@ -168,17 +174,16 @@ public:
     MappedShadowDepth(const ShadowMap& map, MarcherT marcher, const openvdb::Vec3d& toLightIndex,
                       const openvdb::BBoxd& box, SamplerKind sampler, double stopDepth)
         : mMap(&map), mMarcher(std::move(marcher)), mToLight(toLightIndex), mStopDepth(stopDepth),
-          mClamp(sampler == SamplerKind::Nearest)
+          mClamp(sampler == SamplerKind::Nearest), mInside(valueCentreBox(box, sampler))
     {
-        // Nearest voxels end in a jump: a blend across the medium's face would mix the D of
-        // the empty lines outside into samples just inside. Their D continues from the value
-        // voxels' centres instead (as the shadow cache's does).
-        if (mClamp) mInside = openvdb::BBoxd(box.min() + openvdb::Vec3d(0.5), box.max() - openvdb::Vec3d(0.5));
     }
 
     /// D at index point @a p.
     double operator()(const openvdb::Vec3d& p)
     {
+        // Nearest voxels end in a jump: a blend across the medium's face would mix the D of the
+        // empty lines outside into samples just inside. Their D continues from the value
+        // voxels' centres instead (as the shadow cache's does).
         openvdb::Vec3d q = p;
         if (mClamp) {
             for (int a = 0; a < 3; ++a) q[a] = std::clamp(q[a], mInside.min()[a], mInside.max()[a]);

@@ -390,7 +390,7 @@ const std::vector<BadOptionCase> kBadOptions{
     {"UnknownQuadrature", {"--quadrature", "simpson"}, "--quadrature: simpson"},
     {"UnknownShadows", {"--shadows", "maps"}, "--shadows: maps is not one of exact, cache or map"},
     {"ShadowMapWithTheVdbRenderModel", {"--model", "vdb_render", "--shadows", "map"},
-     "--shadows map is not a mode of --model vdb_render"},
+     "--shadows: map is not a mode of --model vdb_render: give exact or cache"},
     {"OptionWithoutValue", {"--step"}, "--step"},
 };
 

@@ -99,6 +99,16 @@ TEST(Convention, SupportBoxPadsOneVoxelTrilinearHalfVoxelNearest)
     EXPECT_EQ(nearest.max(), Vec3d(4.5, 0.5, 9.5));
 }
 
+TEST(Convention, ValueCentreBoxIsTheNearestSupportLessItsHalfVoxelFringe)
+{
+    const openvdb::CoordBBox voxels(Coord(-2, 0, 3), Coord(4, 0, 9));
+    const openvdb::BBoxd tri = supportBox(voxels, SamplerKind::Trilinear);
+    EXPECT_EQ(valueCentreBox(tri, SamplerKind::Trilinear), tri);
+    const openvdb::BBoxd centres = valueCentreBox(supportBox(voxels, SamplerKind::Nearest), SamplerKind::Nearest);
+    EXPECT_EQ(centres.min(), voxels.min().asVec3d());
+    EXPECT_EQ(centres.max(), voxels.max().asVec3d());
+}
+
 TEST(Convention, FilterRadiusIsTheSpanDilation)
 {
     EXPECT_EQ(filterRadius(SamplerKind::Nearest), 0);
