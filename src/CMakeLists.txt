@@ -94,11 +94,18 @@ zeta_precompile(zeta_cli)
 # zeta study draws its plot with tools/plot_study.py from this source tree.
 target_compile_definitions(zeta_cli PRIVATE ZETA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
-add_executable(zeta cli/main.cpp)
+# The command line proper, in libexec/zeta/ (in the build tree and where installed), run by
+# the zeta launcher (cli/launcher.cpp), which links only libc and sets glibc's tunables first.
+add_executable(zeta_main cli/main.cpp)
+target_compile_options(zeta_main PRIVATE -Wall -Wextra)
+target_link_libraries(zeta_main PRIVATE zeta_cli)
+set_target_properties(zeta_main PROPERTIES OUTPUT_NAME zeta-cli RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/libexec/zeta
+                                           INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
+add_executable(zeta cli/launcher.cpp)
 target_compile_options(zeta PRIVATE -Wall -Wextra)
-target_link_libraries(zeta PRIVATE zeta_cli)
-set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
-                                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Building zeta builds what it runs.
+add_dependencies(zeta zeta_main)
 
 # cmake --install: the library, its headers, the zeta executable and a CMake package, so
 # find_package(zeta CONFIG REQUIRED) + target_link_libraries(app zeta::zeta) works.
@@ -106,6 +113,7 @@ install(TARGETS zeta_lib EXPORT zetaTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS zeta RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS zeta_main RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/zeta)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/zeta DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/generated/zeta/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/zeta)

@@ -32,6 +32,7 @@ else()
     vdb/density_volume_test.cpp
     vdb/sandboxed_read_test.cpp
     vdb/grid_handover_test.cpp
+    vdb/grid_catalog_test.cpp
     integrate/optical_table_test.cpp
     integrate/ray_march_test.cpp
     integrate/convergence_order_test.cpp
@@ -64,6 +65,7 @@ else()
     cli/convert_cli_test.cpp
     cli/fuzz_regression_test.cpp
     cli/front_end_cli_test.cpp
+    cli/launcher_cli_test.cpp
   )
 endif()
 

@@ -7,6 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 #include <openvdb/io/Stream.h>
 
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include <mutex>
 #include <new>
 #include <sstream>
+#include <stdexcept>
 
 namespace zeta {
 
@@ -71,6 +74,45 @@ readGridsOrRefuse(const std::string& path)
     }
 }
 
+/// @brief Refuses a path that is not there or is a folder, before any child reads it.
+void
+checkIsAFile(const std::string& path)
+{
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
+}
+
+/// Write all of @a text to the memory file @a fd, from offset 0.
+void
+writeText(int fd, const std::string& text)
+{
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::pwrite(fd, text.data() + done, text.size() - done, off_t(done));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw std::runtime_error("the description does not fit the memory file");
+        done += std::size_t(n);
+    }
+}
+
+/// The whole of the memory file @a fd as text.
+std::string
+readText(int fd)
+{
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) return "";
+    std::string text(std::size_t(st.st_size), '\0');
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::pread(fd, text.data() + done, text.size() - done, off_t(done));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return "";
+        done += std::size_t(n);
+    }
+    return text;
+}
+
 std::string
 describeEntries(const std::vector<CatalogEntry>& entries)
 {
@@ -92,7 +134,8 @@ setSandboxedReads(bool on)
     initializeOpenVdb();
     std::shared_ptr<SandboxedReader> reader;
     if (on) {
-        reader = std::make_shared<SandboxedReader>([](const std::string& path, int handOver) -> std::string {
+        reader = std::make_shared<SandboxedReader>([](const std::string& path, ReadPurpose purpose,
+                                                      int handOver) -> std::string {
             // Why never freed: the child exits right after; taking the trees apart would
             // only delay the answer (a tenth of a second on a 400 MB grid).
             auto* grids = new openvdb::GridPtrVec;
@@ -103,7 +146,8 @@ setSandboxedReads(bool on)
             }
             if (handOver < 0) return "";
             try {
-                writeHandOver(*grids, handOver);
+                if (purpose == ReadPurpose::Description) writeText(handOver, describeCatalog(GridCatalog(path, *grids)));
+                else writeHandOver(*grids, handOver);
             } catch (const std::exception&) {
                 // Not the file's fault (no memory for the copy): an empty hand-over, and
                 // the caller reads the file itself.
@@ -116,12 +160,29 @@ setSandboxedReads(bool on)
     gSandbox = std::move(reader);
 }
 
+std::optional<std::string>
+describeInSandbox(const std::string& path)
+{
+    checkIsAFile(path);
+    const auto reader = sandbox();
+    if (!reader) return std::nullopt;
+    OwnedFd handOver;
+    const std::string refused = reader->read(path, &handOver, ReadPurpose::Description);
+    if (!refused.empty()) throw InputError(refused);
+    std::string text = handOver ? readText(handOver.get()) : "";
+    if (text.empty()) return std::nullopt;
+    return text;
+}
+
+GridCatalog::GridCatalog(const std::string& path, openvdb::GridPtrVec grids) : mPath(path), mGrids(std::move(grids))
+{
+    listEntries();
+}
+
 GridCatalog::GridCatalog(const std::string& path) : mPath(path)
 {
     initializeOpenVdb();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a .vdb file");
+    checkIsAFile(path);
 
     bool handed = false;
     if (const auto reader = sandbox()) {
@@ -137,6 +198,12 @@ GridCatalog::GridCatalog(const std::string& path) : mPath(path)
         }
     }
     if (!handed) mGrids = readGridsOrRefuse(path);
+    listEntries();
+}
+
+void
+GridCatalog::listEntries()
+{
     std::map<std::string, int> seen;
     for (const auto& g : mGrids) {
         CatalogEntry e;

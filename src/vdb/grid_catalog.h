@@ -6,6 +6,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ struct CatalogEntry {
 class GridCatalog {
 public:
     explicit GridCatalog(const std::string& path);
+    /// The catalog of @a grids, already read from @a path (in file order).
+    GridCatalog(const std::string& path, openvdb::GridPtrVec grids);
 
     const std::string& path() const { return mPath; }
     const std::vector<CatalogEntry>& entries() const { return mEntries; }
@@ -45,9 +48,21 @@ public:
     openvdb::GridBase::Ptr read(const CatalogEntry& entry) const;
 
 private:
+    /// The entries of mGrids: names, selectors (NAME[K] for repeated names), types.
+    void listEntries();
+
     std::string mPath;
     std::vector<CatalogEntry> mEntries;
     openvdb::GridPtrVec mGrids;  ///< parallel to mEntries
 };
+
+/// @brief What `zeta info` prints of @a catalog (vdb_file.cpp; describeVdbFile()).
+std::string describeCatalog(const GridCatalog& catalog);
+
+/// @brief describeCatalog() of @a path as a child of the reader process makes it, so that the
+/// grids are built there alone; nullopt where there is no reader process (sandboxed reads
+/// off) or its child could not write the text (the caller then reads the file itself).
+/// @throw InputError if the child refused the file (missing, not a VDB file, damaged).
+std::optional<std::string> describeInSandbox(const std::string& path);
 
 } // namespace zeta

@@ -208,8 +208,8 @@ struct Verdict {
 /// @param reason receives what the child wrote (its Read's message).
 /// @param handOver the memory file the child may write to (-1 if none).
 Verdict
-readInChild(const std::string& path, const SandboxedReader::Read& read, int callerChannel, int handOver,
-            std::string& reason)
+readInChild(const std::string& path, ReadPurpose purpose, const SandboxedReader::Read& read, int callerChannel,
+            int handOver, std::string& reason)
 {
     int channel[2];
     // No child to be had: a clean verdict, so the caller reads in-process, unsandboxed.
@@ -230,7 +230,7 @@ readInChild(const std::string& path, const SandboxedReader::Read& read, int call
         capMappings(std::uint32_t(kMaxSandboxedMapping));
         std::string text;
         try {
-            text = read(path, handOver);
+            text = read(path, purpose, handOver);
         } catch (...) {
             text = path + ": not a readable VDB file (its reader failed)";
         }
@@ -268,12 +268,16 @@ serve(int channel, pid_t caller, const SandboxedReader::Read& read)
     }
     std::string path, reason;
     for (;;) {
-        if (!receiveText(channel, path)) ::_exit(0);
+        ReadPurpose purpose{};
+        if (!readExactly(channel, &purpose, sizeof(purpose)) || purpose > ReadPurpose::Description ||
+            !receiveText(channel, path)) {
+            ::_exit(0);
+        }
         reason.clear();
         // Why a memory file made here, not in the child: the child's mappings are capped,
         // and the file must outlive it.
         OwnedFd handOver(::memfd_create("zeta-hand-over", MFD_CLOEXEC));
-        const Verdict verdict = readInChild(path, read, channel, handOver.get(), reason);
+        const Verdict verdict = readInChild(path, purpose, read, channel, handOver.get(), reason);
         const int attached = verdict.signal == 0 && verdict.status == 0 ? handOver.get() : -1;
         if (!sendWithFd(channel, &verdict, sizeof(verdict), attached) || !sendText(channel, reason)) ::_exit(0);
     }
@@ -352,14 +356,14 @@ OwnedFd::~OwnedFd()
 }
 
 std::string
-SandboxedReader::read(const std::string& path, OwnedFd* handOver)
+SandboxedReader::read(const std::string& path, OwnedFd* handOver, ReadPurpose purpose)
 {
     std::lock_guard<std::mutex> lock(mMutex);
     if (mChannel < 0) return "";
     Verdict verdict;
     std::string reason;
     OwnedFd written;
-    if (!sendText(mChannel, path) || !receiveWithFd(mChannel, &verdict, sizeof(verdict), written) ||
+    if (!writeAll(mChannel, &purpose, sizeof(purpose), true) || !sendText(mChannel, path) || !receiveWithFd(mChannel, &verdict, sizeof(verdict), written) ||
         !receiveText(mChannel, reason)) {
         // The reader process is gone (killed from outside): reads go on unsandboxed.
         ::close(mChannel);

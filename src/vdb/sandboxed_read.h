@@ -6,6 +6,7 @@
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -51,13 +52,19 @@ private:
     int mFd = -1;
 };
 
+/// What the caller wants of a file the child reads: the child writes it to the hand-over.
+enum class ReadPurpose : std::uint8_t {
+    Grids,        ///< the grids themselves, for the caller to render
+    Description,  ///< only what `zeta info` says of them, so the caller never builds them
+};
+
 class SandboxedReader {
 public:
     /// Reads @a path; returns "" on success or the one-line reason the file cannot be read
-    /// (the message of the InputError the caller would throw). It may write what it read to
-    /// @a handOver, an empty memory file (-1 where none could be made) the caller gets back.
-    /// Runs in the child, so it may crash or run out of memory.
-    using Read = std::function<std::string(const std::string& path, int handOver)>;
+    /// (the message of the InputError the caller would throw). It may write what @a purpose
+    /// asks for to @a handOver, an empty memory file (-1 where none could be made) the caller
+    /// gets back. Runs in the child, so it may crash or run out of memory.
+    using Read = std::function<std::string(const std::string& path, ReadPurpose purpose, int handOver)>;
 
     /// Fork the reader process, which keeps its own copy of @a read.
     explicit SandboxedReader(Read read);
@@ -76,7 +83,8 @@ public:
     /// caller then reads in-process, unsandboxed.
     /// @param handOver if given, receives the memory file the child wrote (after a clean
     ///        read; otherwise it is left closed).
-    std::string read(const std::string& path, OwnedFd* handOver = nullptr);
+    /// @param purpose what the child is to write there.
+    std::string read(const std::string& path, OwnedFd* handOver = nullptr, ReadPurpose purpose = ReadPurpose::Grids);
 
     /// Whether the reader process runs (false after a failed fork or once it has gone).
     bool running() const;

@@ -115,14 +115,22 @@ writeGrid(const openvdb::FloatGrid::ConstPtr& ptr, const std::string& path)
 } // namespace
 
 std::string
-describeVdbFile(const std::string& path)
+describeCatalog(const GridCatalog& catalog)
 {
-    const GridCatalog catalog(path);
     std::ostringstream os;
     os << catalog.path() << ": " << catalog.entries().size() << " grid" << (catalog.entries().size() == 1 ? "" : "s")
        << "\n";
     for (const auto& e : catalog.entries()) describeGrid(os, e, *catalog.read(e));
     return os.str();
+}
+
+std::string
+describeVdbFile(const std::string& path)
+{
+    // Described where it was read (the reader's child) when it can be: the grids are then
+    // built once, and never in this process.
+    if (auto text = describeInSandbox(path)) return *std::move(text);
+    return describeCatalog(GridCatalog(path));
 }
 
 WrittenGrid

@@ -14,7 +14,7 @@ function(run what)
 endfunction()
 
 run("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f include/zeta/zeta.h include/zeta/version.h include/zeta/render_job.h bin/zeta
+foreach(f include/zeta/zeta.h include/zeta/version.h include/zeta/render_job.h bin/zeta libexec/zeta/zeta-cli
           lib/cmake/zeta/zetaConfig.cmake lib/cmake/zeta/zetaTargets.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")

@@ -40,14 +40,14 @@ constexpr bool kAddressSanitizer = false;
 
 TEST(SandboxedRead, ACleanReadGivesNoReason)
 {
-    SandboxedReader reader([](const std::string&, int) { return std::string(); });
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) { return std::string(); });
     ASSERT_TRUE(reader.running());
     EXPECT_EQ(reader.read("f.vdb"), "");
 }
 
 TEST(SandboxedRead, WhatTheChildWritesComesBackInItsMemoryFile)
 {
-    SandboxedReader reader([](const std::string& path, int handOver) {
+    SandboxedReader reader([](const std::string& path, ReadPurpose, int handOver) {
         const std::string text = "grids of " + path;
         return ::write(handOver, text.data(), text.size()) == ssize_t(text.size()) ? std::string() : "no write";
     });
@@ -61,9 +61,25 @@ TEST(SandboxedRead, WhatTheChildWritesComesBackInItsMemoryFile)
     }
 }
 
+TEST(SandboxedRead, TheChildIsToldWhatToWrite)
+{
+    SandboxedReader reader([](const std::string&, ReadPurpose purpose, int handOver) {
+        const std::string text = purpose == ReadPurpose::Description ? "description" : "grids";
+        return ::write(handOver, text.data(), text.size()) == ssize_t(text.size()) ? std::string() : "no write";
+    });
+    for (const ReadPurpose purpose : {ReadPurpose::Description, ReadPurpose::Grids, ReadPurpose::Description}) {
+        OwnedFd handOver;
+        ASSERT_EQ(reader.read("f.vdb", &handOver, purpose), "");
+        char text[64] = {};
+        const ssize_t n = ::pread(handOver.get(), text, sizeof(text) - 1, 0);
+        EXPECT_EQ(std::string(text, std::size_t(std::max<ssize_t>(n, 0))),
+                  purpose == ReadPurpose::Description ? "description" : "grids");
+    }
+}
+
 TEST(SandboxedRead, ARefusedReadHandsNothingOver)
 {
-    SandboxedReader reader([](const std::string& path, int handOver) {
+    SandboxedReader reader([](const std::string& path, ReadPurpose, int handOver) {
         (void)::write(handOver, "partial", 7);
         return path + ": not a readable VDB file (damaged)";
     });
@@ -75,14 +91,14 @@ TEST(SandboxedRead, ARefusedReadHandsNothingOver)
 TEST(SandboxedRead, TheChildsReasonComesBackWhole)
 {
     SandboxedReader reader(
-        [](const std::string& path, int) { return path + ": not a readable VDB file (it ends before its data does)"; });
+        [](const std::string& path, ReadPurpose, int) { return path + ": not a readable VDB file (it ends before its data does)"; });
     EXPECT_EQ(reader.read("f.vdb"), "f.vdb: not a readable VDB file (it ends before its data does)");
     EXPECT_EQ(reader.read("g.vdb"), "g.vdb: not a readable VDB file (it ends before its data does)");
 }
 
 TEST(SandboxedRead, ACrashInTheChildIsARefusalNamingTheFileAndSignal)
 {
-    SandboxedReader reader([](const std::string&, int) -> std::string {
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string {
         std::raise(SIGSEGV);
         return "";
     });
@@ -97,7 +113,7 @@ TEST(SandboxedRead, ACrashInTheChildIsARefusalNamingTheFileAndSignal)
 
 TEST(SandboxedRead, AnEscapingExceptionIsARefusal)
 {
-    SandboxedReader reader([](const std::string&, int) -> std::string { throw std::runtime_error("x"); });
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string { throw std::runtime_error("x"); });
     const std::string reason = reader.read("f.vdb");
     EXPECT_NE(reason.find("f.vdb: "), std::string::npos) << reason;
 }
@@ -105,7 +121,7 @@ TEST(SandboxedRead, AnEscapingExceptionIsARefusal)
 TEST(SandboxedRead, AnAllocationOverTheCapFailsAtOnce)
 {
     // A damaged 3 GiB string length, as OpenVDB's readString would allocate and zero it.
-    SandboxedReader reader([](const std::string&, int) -> std::string {
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string {
         try {
             std::string claimed(std::size_t(3) << 30, ' ');
             return claimed.size() > 0 ? "allocated" : "";
@@ -127,7 +143,7 @@ TEST(SandboxedRead, AnAllocationOverTheCapFailsAtOnce)
 TEST(SandboxedRead, ManySmallAllocationsAndOneUnderTheCapStillWork)
 {
     // The heap grows by mmap once brk is refused: a real read's node allocations must work.
-    SandboxedReader reader([](const std::string&, int) -> std::string {
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string {
         std::vector<std::vector<float>> leaves;
         for (int n = 0; n < 100000; ++n) leaves.emplace_back(512, 1.0f);
         std::vector<char> chunk(kMaxSandboxedMapping / 2, 'x');
@@ -143,7 +159,7 @@ TEST(SandboxedRead, ALockAnotherThreadHoldsDuringTheReadDoesNotReachTheChild)
 {
     // A child forked from the caller would copy the lock as held, by a thread it does not
     // have, and wait for it: so did TBB's locks (a sequence's second frame hung).
-    SandboxedReader reader([](const std::string&, int) -> std::string {
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string {
         if (!gHeldElsewhere.try_lock_for(std::chrono::seconds(5))) return "the lock was copied as held";
         gHeldElsewhere.unlock();
         return "";
@@ -176,7 +192,7 @@ TEST(SandboxedRead, ReadsBetweenParallelRendersAllComplete)
     // The CLI's sequence: a render on TBB's workers, then the next frame's file, many times;
     // each read builds and frees an OpenVDB tree, which runs TBB in the child.
     openvdb::initialize();
-    SandboxedReader reader([](const std::string&, int) -> std::string {
+    SandboxedReader reader([](const std::string&, ReadPurpose, int) -> std::string {
         openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
         auto acc = grid->getAccessor();
         for (int i = 0; i < 20000; ++i) acc.setValue(openvdb::Coord(i, i % 97, i % 13), 1.0f);

@@ -1,0 +1,74 @@
+/// @file launcher_cli_test.cpp
+/// @brief The `zeta` launcher (src/cli/launcher.cpp): it runs the command line proper with
+/// its arguments, adds glibc's huge-page tunable to the caller's tunables and keeps a
+/// choice the caller made; without the command line it says so in one line.
+
+#include "support/cli_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace zeta::test {
+namespace launcher_cli_test {
+
+/// A copy of the launcher in a folder of its own, beside a stand-in for the command line
+/// that prints its environment's tunables and its arguments.
+struct LauncherCopy {
+    std::string folder = ::testing::TempDir() + "launcher_cli_test";
+    std::string launcher = folder + "/zeta";
+
+    explicit LauncherCopy(bool withCommandLine)
+    {
+        std::filesystem::remove_all(folder);
+        std::filesystem::create_directories(folder + "/libexec/zeta");
+        std::filesystem::copy_file(ZETA_EXE, launcher);
+        if (!withCommandLine) return;
+        const std::string cli = folder + "/libexec/zeta/zeta-cli";
+        std::ofstream(cli) << "#!/bin/sh\necho \"tunables=${GLIBC_TUNABLES-unset} args=$*\"\n";
+        ::chmod(cli.c_str(), 0755);
+    }
+    ~LauncherCopy() { std::filesystem::remove_all(folder); }
+};
+
+TEST(Launcher, RunsTheCommandLineWithHugePagesAndTheArguments)
+{
+    const LauncherCopy copy(true);
+    const RunResult r = runProgram("/usr/bin/env", {"-u", "GLIBC_TUNABLES", copy.launcher, "info", "a b.vdb"});
+    expectSuccess(r);
+    EXPECT_EQ(r.out, "tunables=glibc.malloc.hugetlb=1 args=info a b.vdb\n") << r;
+}
+
+TEST(Launcher, AddsHugePagesToTheCallersTunables)
+{
+    const LauncherCopy copy(true);
+    const RunResult r = runProgram("/usr/bin/env", {"GLIBC_TUNABLES=glibc.malloc.check=3", copy.launcher, "--version"});
+    expectSuccess(r);
+    EXPECT_EQ(r.out, "tunables=glibc.malloc.check=3:glibc.malloc.hugetlb=1 args=--version\n") << r;
+}
+
+TEST(Launcher, KeepsTheCallersChoiceOfHugePages)
+{
+    const LauncherCopy copy(true);
+    for (const std::string tunables : {"glibc.malloc.hugetlb=0", "glibc.malloc.check=3:glibc.malloc.hugetlb=0"}) {
+        const RunResult r = runProgram("/usr/bin/env", {"GLIBC_TUNABLES=" + tunables, copy.launcher, "info"});
+        expectSuccess(r);
+        EXPECT_EQ(r.out, "tunables=" + tunables + " args=info\n") << r;
+    }
+}
+
+TEST(Launcher, WithoutTheCommandLineSaysSoInOneLine)
+{
+    const LauncherCopy copy(false);
+    const RunResult r = runProgram(copy.launcher, {"--version"});
+    EXPECT_EQ(r.exitCode, 127) << r;
+    EXPECT_EQ(r.out, "") << r;
+    EXPECT_EQ(r.err, "zeta: error: cannot run " + copy.folder + "/libexec/zeta/zeta-cli: No such file or directory\n") << r;
+}
+
+} // namespace launcher_cli_test
+} // namespace zeta::test
