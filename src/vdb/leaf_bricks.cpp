@@ -34,7 +34,7 @@ LeafBricks::fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, co
     }
 }
 
-LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks)
+LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks, std::size_t maxBrickBytes)
     : mTree(&tree), mIndex(kNoBrick)
 {
     std::vector<const openvdb::FloatTree::LeafNodeType*> leaves;
@@ -42,6 +42,8 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* 
     tree.getNodes(leaves);
 
     markTiles();
+    // Why the leaves alone decide: the extra blocks below are the apron of the same leaves.
+    if (leaves.size() > maxBrickBytes / (kBrickVoxels * sizeof(float))) return;
 
     // The bricks: one tile per block at level 1 (an internal node's tile spans one leaf).
     mOrigins.reserve(leaves.size());

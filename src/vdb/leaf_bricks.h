@@ -17,17 +17,33 @@ namespace zeta {
 
 /// @brief For every leaf of a float tree, a 9^3 brick of values: the leaf's own 8^3 and the
 /// first layer of its +x, +y and +z neighbours (read through the tree, tiles and background
-/// included).
+/// included) -- on grids whose bricks would be small; larger grids' stencils read the leaves.
 /// @details Every trilinear cell [c, c+1) whose lower corner c lies in a leaf then has its
 /// eight corners in that leaf's brick, at fixed offsets. A brick is filled the first time a
 /// sampler reaches its block (see acquire), so the bricks cost what the rays of an image
 /// reach, not the whole grid (about 1.4x the values of the leaves reached); their storage is
-/// reserved up front but takes memory only where filled. Tiles get no brick but are marked uniform where every
+/// reserved up front but takes memory only where filled. Where the bricks of the grid's
+/// leaves would take more than the cap given (kMaxBrickBytes), none is made (copies() is
+/// false) and BrickVoxels reads the stencils from the leaves' own buffers and their
+/// neighbours'.
+/// Tiles get no brick but are marked uniform where every
 /// stencil starting in them reads the tile's value alone (all but the blocks on a tile's
 /// +faces that border a leaf or another value), so a sample there reads nothing at all.
-/// The tree itself stays the truth for the remaining cells. Index space throughout.
+/// Index space throughout.
 class LeafBricks {
 public:
+    /// @brief The most the bricks of a grid may take, if every one were filled, for any to be
+    /// made (bytes).
+    /// @details Why a cap: a brick is a copy, paid for by the samples that read it. A small
+    /// grid's bricks stay in cache and are read by many rays (smoke1, 2,000 leaves, 640x480:
+    /// integrate 0.112 s with bricks, 0.131 s from the leaves; with exact shadows 2.7 s and
+    /// 4.1 s). A production cache's leaves are each reached by a few rays, and their copy
+    /// costs its fresh memory more than it saves: the 241 MB cloud (202,164 leaves, bricks
+    /// 590 MB) at 1920x1080 integrates in 0.55 s from the leaves against 0.7-1.0 s with bricks,
+    /// at half the peak memory (0.62 GB against 1.2 GB); its vdb_render model runs in the same
+    /// time either way. The cap sits between, near the last-level cache of a server CPU.
+    static constexpr std::size_t kMaxBrickBytes = std::size_t(64) << 20;
+
     static constexpr int kLeafDim = 8;                          ///< voxels per leaf edge
     static constexpr int kBrickDim = kLeafDim + 1;              ///< the +1 layer of the neighbours
     static constexpr int kBrickVoxels = kBrickDim * kBrickDim * kBrickDim;
@@ -43,9 +59,13 @@ public:
     /// @details Why the extra blocks: the span mask's apron leaves hold no density leaf but
     /// are walked like the rest; bricks there keep their samples off the tree.
     /// The tree must outlive this.
-    explicit LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks = nullptr);
+    /// @param maxBrickBytes the cap on every brick's bytes above which none is made.
+    explicit LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks = nullptr,
+                        std::size_t maxBrickBytes = kMaxBrickBytes);
 
     const openvdb::FloatTree& tree() const { return *mTree; }
+    /// Whether bricks are made (false: stencils read the leaves, see the cap).
+    bool copies() const { return mValues != nullptr; }
     /// Leaf block (its origin, a multiple of 8) -> brick number (>= 0), kNoBrick or a uniform
     /// code (<= kFirstUniform); tiles of any level, one level-1 tile per brick.
     const openvdb::Int32Tree& index() const { return mIndex; }
@@ -67,8 +87,8 @@ public:
         return nullptr;
     }
     float uniformValue(std::int32_t code) const { return mUniformValues[std::size_t(kFirstUniform - code)]; }
-    /// Bricks indexed (leaf blocks that may be filled).
-    std::size_t brickCount() const { return mOrigins.size(); }
+    /// Bricks indexed (leaf blocks that may be filled; none where copies() is false).
+    std::size_t brickCount() const { return copies() ? mOrigins.size() : 0; }
     /// Bricks filled so far.
     std::size_t filledCount() const { return mFilled.load(std::memory_order_relaxed); }
     /// Bytes held by the filled bricks and the index.
@@ -100,8 +120,9 @@ private:
     std::vector<float> mUniformValues;
 };
 
-/// @brief The voxel source samplers take on the sparse path: stencils from the bricks, with
-/// the tree for cells outside any leaf. One per thread (it caches the last brick it used).
+/// @brief The voxel source samplers take on the sparse path: stencils from the bricks, or
+/// from the leaves' own buffers where the grid has none (or another thread is filling one).
+/// One per thread (it keeps the block it last used).
 class BrickVoxels {
 public:
     explicit BrickVoxels(const LeafBricks& bricks)
@@ -113,21 +134,19 @@ public:
     ZETA_HOT_INLINE float value(const openvdb::Coord& ijk)
     {
         locate(ijk);
-        if (mBrick) return mBrick[LeafBricks::offset(ijk.x() & kLocalMask, ijk.y() & kLocalMask, ijk.z() & kLocalMask)];
+        const int x = ijk.x() & kLocalMask, y = ijk.y() & kLocalMask, z = ijk.z() & kLocalMask;
+        if (mBrick) return mBrick[LeafBricks::offset(x, y, z)];
         if (mUniformBlock) return mUniform;
-        return mTree.getValue(ijk);
+        return mNear[0][leafOffset(x, y, z) & mNearMask[0]];
     }
 
     /// The eight corners of the trilinear cell [c, c+1): v[dx + 2*dy + 4*dz].
     ZETA_HOT_INLINE void stencil(const openvdb::Coord& c, float v[8])
     {
         locate(c);
-        if (mUniformBlock) {
-            for (int k = 0; k < 8; ++k) v[k] = mUniform;
-            return;
-        }
+        const int x = c.x() & kLocalMask, y = c.y() & kLocalMask, z = c.z() & kLocalMask;
         if (const float* b = mBrick) {
-            const float* p = b + LeafBricks::offset(c.x() & kLocalMask, c.y() & kLocalMask, c.z() & kLocalMask);
+            const float* p = b + LeafBricks::offset(x, y, z);
             v[0] = p[0];
             v[1] = p[LeafBricks::kStrideX];
             v[2] = p[LeafBricks::kStrideY];
@@ -138,27 +157,60 @@ public:
             v[7] = p[LeafBricks::kStrideX + LeafBricks::kStrideY + 1];
             return;
         }
-        treeStencil(c, v);
+        if (mUniformBlock) {
+            for (int k = 0; k < 8; ++k) v[k] = mUniform;
+            return;
+        }
+        // A cell inside its leaf: the eight corners at fixed offsets of the leaf's buffer.
+        if (mNearMask[0] != 0 && x < kLocalMask && y < kLocalMask && z < kLocalMask) {
+            const float* p = mNear[0] + leafOffset(x, y, z);
+            constexpr int kX = 1 << 6, kY = 1 << 3;  // leafOffset(1, 0, 0), leafOffset(0, 1, 0)
+            v[0] = p[0];
+            v[1] = p[kX];
+            v[2] = p[kY];
+            v[3] = p[kX + kY];
+            v[4] = p[1];
+            v[5] = p[kX + 1];
+            v[6] = p[kY + 1];
+            v[7] = p[kX + kY + 1];
+            return;
+        }
+        edgeStencil(x, y, z, v);
     }
 
 private:
-    /// The stencil of a cell outside every leaf. Kept out of line: the brick path above is the
-    /// one to inline into the march.
-    [[gnu::noinline]] void treeStencil(const openvdb::Coord& c, float v[8])
+    static constexpr int kLocalMask = LeafBricks::kLeafDim - 1;
+    /// Offset of local voxel (x, y, z) in a leaf's buffer (OpenVDB's order: z fastest).
+    static constexpr int leafOffset(int x, int y, int z) { return (x << 6) | (y << 3) | z; }
+
+    /// @brief A cell on the block's +faces, or in a block without a leaf: each corner from the
+    /// block it lies in, the block itself or its +x, +y, +z neighbours (number dx + 2dy + 4dz).
+    /// Kept out of line: the paths above are the ones to inline into the march.
+    [[gnu::noinline]] void edgeStencil(int x, int y, int z, float v[8])
     {
-        // No brick here. Without a leaf the block is one tile or background value, and a
-        // stencil inside it reads that eight times; one that reaches the next block, or a
-        // leaf whose brick another thread is filling, goes through the tree.
-        const int x = c.x() & kLocalMask, y = c.y() & kLocalMask, z = c.z() & kLocalMask;
-        if (!mLeafBlock && x < kLocalMask && y < kLocalMask && z < kLocalMask) {
-            const float t = mTree.getValue(c);
-            for (int k = 0; k < 8; ++k) v[k] = t;
-            return;
+        for (int k = 0; k < 8; ++k) {
+            const int cx = x + (k & 1), cy = y + ((k >> 1) & 1), cz = z + (k >> 2);
+            const int n = (cx >> 3) | ((cy >> 3) << 1) | ((cz >> 3) << 2);
+            if (!mNear[n]) near(n);
+            v[k] = mNear[n][leafOffset(cx & kLocalMask, cy & kLocalMask, cz & kLocalMask) & mNearMask[n]];
         }
-        for (int k = 0; k < 8; ++k) v[k] = mTree.getValue(c.offsetBy(k & 1, (k >> 1) & 1, (k >> 2) & 1));
     }
 
-    static constexpr int kLocalMask = LeafBricks::kLeafDim - 1;
+    /// @brief Point mNear[n] at the buffer of the block's neighbour @a n, or at its one value
+    /// where it has no leaf (a tile's or the background; mNearMask 0 then reads it alone).
+    void near(int n)
+    {
+        const openvdb::Coord b = mBlock.offsetBy((n & 1) * LeafBricks::kLeafDim, ((n >> 1) & 1) * LeafBricks::kLeafDim,
+                                                 (n >> 2) * LeafBricks::kLeafDim);
+        if (const auto* leaf = mTree.probeConstLeaf(b)) {
+            mNear[n] = leaf->buffer().data();
+            mNearMask[n] = kLeafVoxels - 1;
+        } else {
+            mConstant[n] = mTree.getValue(b);
+            mNear[n] = &mConstant[n];
+            mNearMask[n] = 0;
+        }
+    }
 
     /// Point mBrick / mUniformBlock at the block holding @a ijk; remembers the last one.
     ZETA_HOT_INLINE void locate(const openvdb::Coord& ijk)
@@ -167,16 +219,21 @@ private:
         if (block != mBlock) findBlock(block);
     }
 
-    /// A new block: what the index says of it (out of line, like treeStencil).
+    /// A new block: what the index says of it (out of line, like edgeStencil).
     [[gnu::noinline]] void findBlock(const openvdb::Coord& block)
     {
         mBlock = block;
         const std::int32_t n = mIndex.getValue(block);
-        mBrick = n >= 0 ? mBricks->acquire(n, mTree) : nullptr;
-        mLeafBlock = n >= 0;
         mUniformBlock = n <= LeafBricks::kFirstUniform;
         if (mUniformBlock) mUniform = mBricks->uniformValue(n);
+        mBrick = n >= 0 && mBricks->copies() ? mBricks->acquire(n, mTree) : nullptr;
+        if (mBrick || mUniformBlock) return;
+        // The leaves' buffers: this block's now, its neighbours' when a stencil reaches them.
+        for (int k = 1; k < 8; ++k) mNear[k] = nullptr;
+        near(0);
     }
+
+    static constexpr int kLeafVoxels = LeafBricks::kLeafDim * LeafBricks::kLeafDim * LeafBricks::kLeafDim;
 
     const LeafBricks* mBricks;
     openvdb::tree::ValueAccessor<const openvdb::Int32Tree> mIndex;
@@ -185,8 +242,12 @@ private:
     openvdb::Coord mBlock{1, 1, 1};
     const float* mBrick = nullptr;
     bool mUniformBlock = false;  ///< every stencil starting in the block reads mUniform only
-    bool mLeafBlock = false;     ///< the block has a brick (filled, or being filled by another thread)
     float mUniform = 0.0f;
+    /// The block's and its +neighbours' values (n = dx + 2dy + 4dz; null: not looked up yet),
+    /// read at (leafOffset & mNearMask[n]); mConstant[n] holds a neighbour's one value.
+    const float* mNear[8] = {};
+    int mNearMask[8] = {};
+    float mConstant[8] = {};
 };
 
 } // namespace zeta

@@ -72,21 +72,34 @@ leavesBesideTile(const Coord& shift)
     return grid;
 }
 
-TEST(LeafBricks, StencilsEqualTheTreeInLeavesOnTheirFacesAndBeyond)
+/// Each stencil test runs twice: with bricks (the cap of the renderer) and without any (a
+/// cap of 0 bytes: the stencils read the leaves and their neighbours).
+class LeafBricksModes : public ::testing::TestWithParam<std::size_t> {
+protected:
+    void SetUp() override
+    {
+        test::initOpenVdb();
+    }
+};
+
+INSTANTIATE_TEST_SUITE_P(Copied, LeafBricksModes, ::testing::Values(LeafBricks::kMaxBrickBytes));
+INSTANTIATE_TEST_SUITE_P(FromTheLeaves, LeafBricksModes, ::testing::Values(std::size_t(0)));
+
+TEST_P(LeafBricksModes, StencilsEqualTheTreeInLeavesOnTheirFacesAndBeyond)
 {
     test::initOpenVdb();
     const auto grid = leavesBesideTile(Coord(0));
-    const LeafBricks bricks(grid->tree());
-    EXPECT_EQ(bricks.brickCount(), grid->tree().leafCount());
+    const LeafBricks bricks(grid->tree(), nullptr, GetParam());
+    EXPECT_EQ(bricks.brickCount(), bricks.copies() ? grid->tree().leafCount() : 0u);
     // Every cell from one voxel before the leaves to past the leaf-sized tile.
     expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(-2), Coord(34, 17, 17)));
 }
 
-TEST(LeafBricks, StencilsEqualTheTreeAcrossLargeTileEdges)
+TEST_P(LeafBricksModes, StencilsEqualTheTreeAcrossLargeTileEdges)
 {
     test::initOpenVdb();
     const auto grid = leavesBesideTile(Coord(0));
-    const LeafBricks bricks(grid->tree());
+    const LeafBricks bricks(grid->tree(), nullptr, GetParam());
     // Inside the tile a block is uniform; on its +x face, beside background of another value, not.
     EXPECT_LE(bricks.index().getValue(Coord(160, 40, 40)), LeafBricks::kFirstUniform);
     EXPECT_EQ(bricks.index().getValue(Coord(248, 40, 40)), LeafBricks::kNoBrick);
@@ -95,7 +108,7 @@ TEST(LeafBricks, StencilsEqualTheTreeAcrossLargeTileEdges)
     expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(250, 120, 120), Coord(258, 129, 129)));
 }
 
-TEST(LeafBricks, FacesBetweenAdjacentTilesAreUniformOnlyForTheSameValue)
+TEST_P(LeafBricksModes, FacesBetweenAdjacentTilesAreUniformOnlyForTheSameValue)
 {
     // Three 128^3 tiles in a row along x: 0.25 | 0.25 | 0.75. Across the first face the
     // neighbour is the same value (its blocks stay uniform but for the face's +edges, which
@@ -105,7 +118,7 @@ TEST(LeafBricks, FacesBetweenAdjacentTilesAreUniformOnlyForTheSameValue)
     grid->tree().addTile(2, Coord(0), 0.25f, true);
     grid->tree().addTile(2, Coord(128, 0, 0), 0.25f, true);
     grid->tree().addTile(2, Coord(256, 0, 0), 0.75f, true);
-    const LeafBricks bricks(grid->tree());
+    const LeafBricks bricks(grid->tree(), nullptr, GetParam());
     EXPECT_LE(bricks.index().getValue(Coord(120, 40, 40)), LeafBricks::kFirstUniform);
     EXPECT_EQ(bricks.index().getValue(Coord(120, 120, 40)), LeafBricks::kNoBrick);
     EXPECT_EQ(bricks.index().getValue(Coord(248, 40, 40)), LeafBricks::kNoBrick);
@@ -114,32 +127,32 @@ TEST(LeafBricks, FacesBetweenAdjacentTilesAreUniformOnlyForTheSameValue)
     expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(246, 30, 30), Coord(258, 40, 40)));
 }
 
-TEST(LeafBricks, StencilsEqualTheTreeAtNegativeAndFarCoordinates)
+TEST_P(LeafBricksModes, StencilsEqualTheTreeAtNegativeAndFarCoordinates)
 {
     test::initOpenVdb();
     for (const Coord shift : {Coord(-40, -17, -1000), Coord(1000000, -2000000, 3000000)}) {
         const auto grid = leavesBesideTile(shift);
-        const LeafBricks bricks(grid->tree());
+        const LeafBricks bricks(grid->tree(), nullptr, GetParam());
         expectStencilsMatch(grid->tree(), bricks, CoordBBox(shift.offsetBy(-2), shift.offsetBy(26, 17, 17)));
     }
 }
 
-TEST(LeafBricks, ExtraBlocksGetBricksThatReadTheTree)
+TEST_P(LeafBricksModes, ExtraBlocksGetBricksThatReadTheTree)
 {
     test::initOpenVdb();
     const auto grid = leavesBesideTile(Coord(0));
     // The trilinear span mask: the leaves' apron adds leaves that hold no density leaf.
     const SpanTopology topology(*grid, SamplerKind::Trilinear);
-    const LeafBricks bricks(grid->tree(), &topology.mask().tree());
-    EXPECT_GT(bricks.brickCount(), grid->tree().leafCount());
+    const LeafBricks bricks(grid->tree(), &topology.mask().tree(), GetParam());
+    if (bricks.copies()) EXPECT_GT(bricks.brickCount(), grid->tree().leafCount());
     expectStencilsMatch(grid->tree(), bricks, CoordBBox(Coord(-10), Coord(34, 25, 25)));
 }
 
-TEST(LeafBricks, TrilinearSamplesEqualTheTreeSampler)
+TEST_P(LeafBricksModes, TrilinearSamplesEqualTheTreeSampler)
 {
     test::initOpenVdb();
     const auto grid = test::fogSphere(20.0f, openvdb::Vec3f(3.0f, -5.0f, 7.0f));
-    const LeafBricks bricks(grid->tree());
+    const LeafBricks bricks(grid->tree(), nullptr, GetParam());
     TrilinearSampler<TreeVoxels> tree{TreeVoxels(grid->tree())};
     TrilinearSampler<BrickVoxels> brick{BrickVoxels(bricks)};
     std::mt19937_64 rng(3);
@@ -148,6 +161,22 @@ TEST(LeafBricks, TrilinearSamplesEqualTheTreeSampler)
         const openvdb::Vec3d p(u(rng), u(rng), u(rng));
         ASSERT_EQ(tree(p), brick(p)) << p;
     }
+}
+
+TEST(LeafBricks, TheCapDecidesWhetherBricksAreMade)
+{
+    test::initOpenVdb();
+    const auto grid = leavesBesideTile(Coord(0));
+    const std::size_t all = grid->tree().leafCount() * LeafBricks::kBrickVoxels * sizeof(float);
+    EXPECT_TRUE(LeafBricks(grid->tree(), nullptr, all).copies());
+    const LeafBricks none(grid->tree(), nullptr, all - 1);
+    EXPECT_FALSE(none.copies());
+    EXPECT_EQ(none.brickCount(), 0u);
+    // Without bricks a sampler copies nothing.
+    BrickVoxels voxels(none);
+    float v[8];
+    voxels.stencil(Coord(7, 7, 7), v);
+    EXPECT_EQ(none.filledCount(), 0u);
 }
 
 TEST(LeafBricks, ABrickIsFilledOnlyWhenASamplerFirstReachesItsBlock)
@@ -169,11 +198,11 @@ TEST(LeafBricks, ABrickIsFilledOnlyWhenASamplerFirstReachesItsBlock)
     EXPECT_EQ(bricks.memoryBytes(), empty + 2 * LeafBricks::kBrickVoxels * sizeof(float));
 }
 
-TEST(LeafBricks, ThreadsFillingBricksAtOnceReadWhatTheTreeHolds)
+TEST_P(LeafBricksModes, ThreadsFillingBricksAtOnceReadWhatTheTreeHolds)
 {
     test::initOpenVdb();
     const auto grid = test::fogSphere(20.0f, openvdb::Vec3f(3.0f, -5.0f, 7.0f));
-    const LeafBricks bricks(grid->tree());
+    const LeafBricks bricks(grid->tree(), nullptr, GetParam());
     std::vector<std::thread> threads;
     std::atomic<int> mismatches{0};
     for (int t = 0; t < 4; ++t) {
@@ -191,7 +220,7 @@ TEST(LeafBricks, ThreadsFillingBricksAtOnceReadWhatTheTreeHolds)
     for (auto& t : threads) t.join();
     EXPECT_EQ(mismatches.load(), 0);
     EXPECT_LE(bricks.filledCount(), bricks.brickCount());
-    EXPECT_GT(bricks.filledCount(), 0u);
+    EXPECT_EQ(bricks.filledCount() > 0, bricks.copies());
 }
 
 TEST(LazyVoxelCache, ComputesEachVoxelOnceAndKeepsIt)
