@@ -33,6 +33,7 @@ else()
     vdb/sandboxed_read_test.cpp
     vdb/grid_handover_test.cpp
     vdb/grid_catalog_test.cpp
+    vdb/span_topology_test.cpp
     integrate/optical_table_test.cpp
     integrate/ray_march_test.cpp
     integrate/convergence_order_test.cpp

@@ -7,7 +7,7 @@ namespace zeta {
 std::unique_ptr<LazyVoxelCache>
 makeShadowCache(const SpanTopology& topology)
 {
-    openvdb::BoolTree voxels(topology.mask().tree());
+    openvdb::BoolTree voxels = topology.voxelMask();
     if (topology.sampler() == SamplerKind::Nearest) {
         openvdb::tools::dilateActiveValues(voxels, 1, openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::EXPAND_TILES);
     }

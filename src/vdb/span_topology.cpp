@@ -6,6 +6,8 @@
 #include <tbb/blocked_range.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace zeta {
@@ -131,6 +133,116 @@ addOffValues(openvdb::BoolTree& mask, const openvdb::FloatTree& tree)
     for (const auto& box : tiles) mask.fill(box, true, true);
 }
 
+/// Every value-carrying voxel and tile of @a grids: their active values, and their inactive
+/// values other than the background.
+std::shared_ptr<openvdb::BoolTree>
+valueMask(const std::vector<const openvdb::FloatGrid*>& grids)
+{
+    auto mask = std::make_shared<openvdb::BoolTree>(false);
+    for (const openvdb::FloatGrid* grid : grids) {
+        // Active values, as a boolean topology copy.
+        mask->topologyUnion(openvdb::BoolTree(grid->tree(), false, true, openvdb::TopologyCopy()));
+        addOffValues(*mask, grid->tree());
+    }
+    return mask;
+}
+
+/// A tile of the mask, before its apron is added.
+struct MaskTile {
+    openvdb::CoordBBox box;
+    int level;
+};
+
+std::vector<MaskTile>
+tilesOf(const openvdb::BoolTree& mask)
+{
+    std::vector<MaskTile> tiles;
+    auto iter = mask.cbeginValueOn();
+    iter.setMaxDepth(openvdb::BoolTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not every voxel
+    for (; iter; ++iter) {
+        openvdb::CoordBBox box;
+        iter.getBoundingBox(box);
+        tiles.push_back(MaskTile{box, int(iter.getLevel())});
+    }
+    return tiles;
+}
+
+/// @brief The leaf blocks beside a leaf that a one-voxel apron of its active voxels reaches,
+/// as bits n = (dx+1) + 3(dy+1) + 9(dz+1) for the neighbour (dx, dy, dz), itself (13) included.
+/// @details A leaf's mask is eight 64-bit words, one per x, bit 8y + z: the -x face is word
+/// 0, the +x face word 7, the -y face bits 0-7 of each word, and so on.
+std::uint32_t
+reachedBlocks(const openvdb::BoolTree::LeafNodeType::NodeMaskType& voxels)
+{
+    using Word = openvdb::Index64;
+    Word any = 0;
+    for (openvdb::Index w = 0; w < 8; ++w) any |= voxels.getWord<Word>(w);
+    const Word xWord[3] = {voxels.getWord<Word>(0), any, voxels.getWord<Word>(7)};
+    constexpr Word kAll = ~Word(0);
+    constexpr Word yBits[3] = {Word(0xff), kAll, Word(0xff) << 56};
+    constexpr Word zBits[3] = {Word(0x0101010101010101), kAll, Word(0x8080808080808080)};
+    std::uint32_t reached = 0;
+    for (int dz = 0; dz < 3; ++dz) {
+        for (int dy = 0; dy < 3; ++dy) {
+            for (int dx = 0; dx < 3; ++dx) {
+                if (xWord[dx] & yBits[dy] & zBits[dz]) reached |= 1u << (dx + 3 * dy + 9 * dz);
+            }
+        }
+    }
+    return reached;
+}
+
+/// @brief Add to @a mask, as leaves, the blocks a one-voxel apron of its leaves' voxels reaches
+/// in all 26 directions (a diagonal ray can enter a cell through a corner), where no leaf or
+/// active tile holds them yet.
+/// @details The walk resolves spans to leaf blocks, so the mask's leaves, not their voxels,
+/// are what it reads: the leaves of OpenVDB's voxel dilation, found from each leaf's faces,
+/// edges and corners (on all threads), without dilating every voxel.
+void
+addBlockApron(openvdb::BoolTree& mask)
+{
+    using Leaf = openvdb::BoolTree::LeafNodeType;
+    std::vector<const Leaf*> leaves;
+    leaves.reserve(mask.leafCount());
+    mask.getNodes(leaves);
+    std::vector<std::uint32_t> reached(leaves.size());
+    parallelFor(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t n = r.begin(); n < r.end(); ++n) reached[n] = reachedBlocks(leaves[n]->getValueMask());
+    });
+    std::vector<openvdb::Coord> origins(leaves.size());
+    for (std::size_t n = 0; n < leaves.size(); ++n) origins[n] = leaves[n]->origin();
+    MaskAccessor acc(mask);
+    constexpr int kDim = int(Leaf::DIM);
+    for (std::size_t n = 0; n < origins.size(); ++n) {
+        for (std::uint32_t bits = reached[n]; bits; bits &= bits - 1) {
+            const int k = __builtin_ctz(bits);
+            const openvdb::Coord block =
+                origins[n].offsetBy((k % 3 - 1) * kDim, ((k / 3) % 3 - 1) * kDim, (k / 9 - 1) * kDim);
+            if (acc.probeConstLeaf(block) || acc.isValueOn(block)) continue;
+            acc.touchLeaf(block)->setValuesOn();
+        }
+    }
+}
+
+/// The mask for @a sampler: the value mask with, for trilinear, the apron of its voxels
+/// (as leaf blocks if @a blocks, else as voxels) and of its tiles.
+std::shared_ptr<openvdb::BoolTree>
+spanMask(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler, bool blocks)
+{
+    auto mask = valueMask(grids);
+    if (filterRadius(sampler) == 0) return mask;
+    const std::vector<MaskTile> tiles = tilesOf(*mask);
+    if (blocks) {
+        addBlockApron(*mask);
+    } else {
+        openvdb::tools::dilateActiveValues(*mask, filterRadius(sampler), openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                           openvdb::tools::IGNORE_TILES);
+    }
+    MaskAccessor acc(*mask);
+    for (const MaskTile& tile : tiles) addTileApron(*mask, acc, tile.box, tile.level);
+    return mask;
+}
+
 } // namespace
 
 SpanTopology::SpanTopology(const openvdb::FloatGrid& density, SamplerKind sampler)
@@ -139,36 +251,10 @@ SpanTopology::SpanTopology(const openvdb::FloatGrid& density, SamplerKind sample
 }
 
 SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler)
-    : mSampler(sampler)
+    : mSampler(sampler), mGrids(grids)
 {
-    auto mask = std::make_shared<openvdb::BoolTree>(false);
-    for (const openvdb::FloatGrid* grid : grids) {
-        // Active values, as a boolean topology copy.
-        mask->topologyUnion(openvdb::BoolTree(grid->tree(), false, true, openvdb::TopologyCopy()));
-
-        addOffValues(*mask, grid->tree());
-    }
-
-    if (filterRadius(sampler) > 0) {
-        struct Tile {
-            openvdb::CoordBBox box;
-            int level;
-        };
-        std::vector<Tile> tiles;
-        auto iter = mask->cbeginValueOn();
-        iter.setMaxDepth(openvdb::BoolTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not every voxel
-        for (; iter; ++iter) {
-            openvdb::CoordBBox box;
-            iter.getBoundingBox(box);
-            tiles.push_back(Tile{box, int(iter.getLevel())});
-        }
-        // Voxels: all 26 neighbours, since a diagonal ray can enter a cell through a corner.
-        openvdb::tools::dilateActiveValues(*mask, filterRadius(sampler), openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                           openvdb::tools::IGNORE_TILES);
-        MaskAccessor acc(*mask);
-        for (const Tile& tile : tiles) addTileApron(*mask, acc, tile.box, tile.level);
-    }
-
+    static_assert(filterRadius(SamplerKind::Trilinear) == 1, "the block apron reaches one voxel past a leaf");
+    auto mask = spanMask(grids, sampler, /*blocks=*/true);
     mMask = openvdb::BoolGrid::create(mask);
     // Why a unit transform: the walk runs on index rays, and VolumeRayIntersector refuses
     // non-uniform voxels only because of world rays, which zeta never gives it.
@@ -177,6 +263,12 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
         mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
         mOccupancy.emplace(mMask->tree(), mIntersector->bbox());
     }
+}
+
+openvdb::BoolTree
+SpanTopology::voxelMask() const
+{
+    return *spanMask(mGrids, mSampler, /*blocks=*/false);
 }
 
 std::size_t

@@ -14,12 +14,15 @@
 
 namespace zeta {
 
-/// @brief A boolean copy of a density grid's topology, dilated for one sampler.
-/// @details It is active wherever the sampler may read a value other than the background:
-/// the value-carrying voxels and tiles, plus, for trilinear, a one-voxel apron in all 26
-/// directions. OpenVDB's own dilation skips tiles, so the apron around each tile is added
-/// here as six face slabs of whole leaf blocks (the walk's resolution, so the same spans). The spans OpenVDB's VolumeRayIntersector (at leaf level) finds
-/// in this mask therefore cover every sample that is not background.
+/// @brief A boolean copy of a density grid's topology, dilated for one sampler, at the
+/// resolution of the walk: leaf blocks.
+/// @details Its leaves and tiles hold every point where the sampler may read a value other
+/// than the background: the value-carrying voxels and tiles, plus, for trilinear, a one-voxel
+/// apron in all 26 directions, added as the whole leaf blocks it reaches (the leaves a voxel
+/// dilation would make; each leaf's faces, edges and corners say which) and, around each
+/// tile, as six face slabs of whole leaf blocks. The spans OpenVDB's VolumeRayIntersector (at
+/// leaf level) finds in this mask therefore cover every sample that is not background.
+/// The grids must outlive it.
 class SpanTopology {
 public:
     using Ray = openvdb::math::Ray<double>;
@@ -34,8 +37,13 @@ public:
     SamplerKind sampler() const { return mSampler; }
     /// True if no voxel carries a value: every ray sees only background.
     bool empty() const { return !mIntersector; }
-    /// The dilated mask, in the density grid's index space.
+    /// The dilated mask, in the density grid's index space (its leaves and tiles, not its
+    /// voxels, are what it says).
     const openvdb::BoolGrid& mask() const { return *mMask; }
+    /// @brief The mask to the voxel: the value-carrying voxels and tiles and, for trilinear,
+    /// OpenVDB's one-voxel dilation of the voxels and the tiles' block apron. Made on each
+    /// call (it costs a dilation of every voxel), for what needs voxels: the shadow cache.
+    openvdb::BoolTree voxelMask() const;
     /// The intersector every thread copies (copies share the mask; they must not outlive it).
     const Intersector& prototype() const { return *mIntersector; }
     /// The mask's leaf blocks as a bitmap over the intersector's box, for walks that test a
@@ -46,6 +54,7 @@ public:
 
 private:
     SamplerKind mSampler;
+    std::vector<const openvdb::FloatGrid*> mGrids;
     openvdb::BoolGrid::Ptr mMask;
     std::unique_ptr<Intersector> mIntersector;
     std::optional<LeafOccupancy> mOccupancy;
