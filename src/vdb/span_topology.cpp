@@ -138,11 +138,14 @@ addOffValues(openvdb::BoolTree& mask, const openvdb::FloatTree& tree)
 std::shared_ptr<openvdb::BoolTree>
 valueMask(const std::vector<const openvdb::FloatGrid*>& grids)
 {
-    auto mask = std::make_shared<openvdb::BoolTree>(false);
-    for (const openvdb::FloatGrid* grid : grids) {
-        // Active values, as a boolean topology copy.
-        mask->topologyUnion(openvdb::BoolTree(grid->tree(), false, true, openvdb::TopologyCopy()));
-        addOffValues(*mask, grid->tree());
+    // Active values, as a boolean topology copy. Why the first grid's copy is the mask, not a
+    // union into an empty one: the union would hold a second copy of it at once.
+    auto mask = grids.empty() ? std::make_shared<openvdb::BoolTree>(false)
+                              : std::make_shared<openvdb::BoolTree>(grids[0]->tree(), false, true, openvdb::TopologyCopy());
+    for (std::size_t g = 0; g < grids.size(); ++g) {
+        const openvdb::FloatTree& tree = grids[g]->tree();
+        if (g > 0) mask->topologyUnion(openvdb::BoolTree(tree, false, true, openvdb::TopologyCopy()));
+        addOffValues(*mask, tree);
     }
     return mask;
 }
@@ -260,8 +263,11 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
     // non-uniform voxels only because of world rays, which zeta never gives it.
     mMask->setTransform(openvdb::math::Transform::createLinearTransform(1.0));
     if (!mMask->tree().empty()) {
-        mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
-        mOccupancy.emplace(mMask->tree(), mIntersector->bbox());
+        // The box VolumeRayIntersector would take: its nodes' boxes, padded to [origin, origin + dim].
+        mMask->tree().root().evalActiveBoundingBox(mBox, /*visitVoxels=*/false);
+        mBox.max().offset(1);
+        mOccupancy.emplace(mMask->tree(), mBox);
+        if (!mOccupancy->valid()) mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
     }
 }
 
@@ -274,7 +280,8 @@ SpanTopology::voxelMask() const
 std::size_t
 SpanTopology::memoryBytes() const
 {
-    return mMask->memUsage() + (mOccupancy ? mOccupancy->memoryBytes() : 0) + (mIntersector ? sizeof(Intersector) : 0);
+    return mMask->memUsage() + (mOccupancy ? mOccupancy->memoryBytes() : 0) +
+           (mIntersector ? sizeof(Intersector) + mMask->memUsage() : 0);
 }
 
 } // namespace zeta

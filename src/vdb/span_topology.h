@@ -36,7 +36,7 @@ public:
 
     SamplerKind sampler() const { return mSampler; }
     /// True if no voxel carries a value: every ray sees only background.
-    bool empty() const { return !mIntersector; }
+    bool empty() const { return mMask->tree().empty(); }
     /// The dilated mask, in the density grid's index space (its leaves and tiles, not its
     /// voxels, are what it says).
     const openvdb::BoolGrid& mask() const { return *mMask; }
@@ -44,18 +44,25 @@ public:
     /// OpenVDB's one-voxel dilation of the voxels and the tiles' block apron. Made on each
     /// call (it costs a dilation of every voxel), for what needs voxels: the shadow cache.
     openvdb::BoolTree voxelMask() const;
-    /// The intersector every thread copies (copies share the mask; they must not outlive it).
-    const Intersector& prototype() const { return *mIntersector; }
-    /// The mask's leaf blocks as a bitmap over the intersector's box, for walks that test a
-    /// bit instead of probing the tree; nullptr where the box is too large for one.
+    /// @brief The box rays are clipped to, in index space: the mask's leaves and tiles, from
+    /// their lowest corner to one past the highest (as VolumeRayIntersector pads its own).
+    const openvdb::CoordBBox& bbox() const { return mBox; }
+    /// @brief The intersector every thread copies (copies share the mask; they must not
+    /// outlive it), made only where there is no bitmap (nullptr otherwise).
+    /// @details Why not always: it holds a topology copy of the whole mask (47 MiB on a 241
+    /// MB cloud) that the bitmap's walks never read.
+    const Intersector* intersector() const { return mIntersector.get(); }
+    /// The mask's leaf blocks as a bitmap over bbox(), for walks that test a bit instead of
+    /// probing the tree; nullptr where the box is too large for one.
     const LeafOccupancy* occupancy() const { return mOccupancy && mOccupancy->valid() ? &*mOccupancy : nullptr; }
-    /// Bytes of the mask, its bitmap and the intersector.
+    /// Bytes of the mask, its bitmap and the intersector's copy of the mask.
     std::size_t memoryBytes() const;
 
 private:
     SamplerKind mSampler;
     std::vector<const openvdb::FloatGrid*> mGrids;
     openvdb::BoolGrid::Ptr mMask;
+    openvdb::CoordBBox mBox;
     std::unique_ptr<Intersector> mIntersector;
     std::optional<LeafOccupancy> mOccupancy;
 };

@@ -24,9 +24,10 @@ public:
     static constexpr double kSpanPaddingVoxels = 1e-6;
 
     explicit SpanWalker(const SpanTopology& topology)
-        : mShift(spanWalkShift(topology.sampler())), mOccupancy(topology.occupancy())
+        : mShift(spanWalkShift(topology.sampler())), mEmpty(topology.empty()), mBox(topology.bbox()),
+          mOccupancy(topology.occupancy())
     {
-        if (!topology.empty()) mIntersector.emplace(topology.prototype());
+        if (const SpanTopology::Intersector* intersector = topology.intersector()) mIntersector.emplace(*intersector);
     }
 
     /// Start walking the ray origin + t*dir (index space) for t in [0, tMax].
@@ -34,7 +35,7 @@ public:
     {
         mTMax = tMax;
         mActive = false;
-        if (!mIntersector || !(tMax > 0.0)) return;
+        if (mEmpty || !(tMax > 0.0)) return;
         mPad = kSpanPaddingVoxels / dir.length();
         // Why +0.0 for zero components: Ray::clip scales by 1/dir, and a -0.0 component
         // (1/dir = -inf) on a face of the mask's box gives 0 * -inf = NaN and then rejects
@@ -51,7 +52,7 @@ public:
         // What setIndexRay does (the clip), then the intersector's spans from the bitmap.
         mNext = 0;
         mHits.clear();
-        if (ray.clip(mIntersector->bbox())) mOccupancy->hits(ray, mHits);
+        if (ray.clip(mBox)) mOccupancy->hits(ray, mHits);
         mActive = !mHits.empty();
     }
 
@@ -81,6 +82,9 @@ private:
     double mShift;
     double mTMax = 0.0, mPad = 0.0;
     bool mActive = false;
+    bool mEmpty;
+    openvdb::CoordBBox mBox;
+    /// Where the topology has no bitmap: a copy of its intersector.
     std::optional<SpanTopology::Intersector> mIntersector;
     /// Where the topology has a bitmap: the ray's spans, found at start, and the next one.
     const LeafOccupancy* mOccupancy;

@@ -218,7 +218,10 @@ TEST(SpanWalker, TheBitmapWalkGivesTheIntersectorsSpans)
         const SpanTopology topology(*grid, kind);
         ASSERT_NE(topology.occupancy(), nullptr) << name(kind);
         SpanWalker walker(topology);
-        SpanTopology::Intersector intersector(topology.prototype());
+        // OpenVDB's own walk of the same mask, and its box.
+        SpanTopology::Intersector intersector(topology.mask(), /*dilationCount=*/0);
+        ASSERT_EQ(intersector.bbox(), topology.bbox()) << name(kind);
+        EXPECT_EQ(topology.intersector(), nullptr) << name(kind) << ": made though the bitmap serves";
         std::mt19937_64 rng(5);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         int spans = 0;
@@ -507,6 +510,23 @@ TEST(SpanWalker, TwoIslandsFarApartGiveTwoSpans)
         EXPECT_FALSE(r.covers(120.0)) << name(kind) << ": the gap between the islands is skipped";
         // Each island costs at most two leaves along the ray, each span two paddings.
         EXPECT_LE(r.spanLength(), 2 * (2 * kLeafSide + 2 * SpanWalker::kSpanPaddingVoxels)) << name(kind);
+    }
+}
+
+TEST(SpanWalker, IslandsTooFarApartForTheBitmapAreWalkedByTheIntersector)
+{
+    // 6,000 voxels apart on every axis: 750^3 blocks, past LeafOccupancy::kMaxBlocks.
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->tree().setValue(Coord(1, 1, 1), 1.0f);
+    grid->tree().setValue(Coord(6001, 6001, 6001), 1.0f);
+    const Walkable w(grid);
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        ASSERT_EQ(w.topology(kind).occupancy(), nullptr) << name(kind);
+        ASSERT_NE(w.topology(kind).intersector(), nullptr) << name(kind);
+        const Vec3d origin(-20.0, -20.0, -20.0), dir = Vec3d(1.0, 1.0, 1.0).unitSafe();
+        const RayCheck r = w.check(kind, origin, dir, 12000.0);
+        EXPECT_EQ(r.spans.size(), 2u) << name(kind);
+        EXPECT_GT(r.valueSamples, 0) << name(kind);
     }
 }
 
