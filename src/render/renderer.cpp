@@ -132,7 +132,8 @@ struct FrameResources {
     std::vector<std::unique_ptr<ShadowMap>> maps;
 };
 
-/// The frame: camera, image with its AOV layers and the lattice, in the density grid's index space.
+/// The frame: camera and lattice, in the density grid's index space (the image comes after the
+/// setup: imageOf).
 void
 frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const RenderSettings& s,
         const EffectSet& effects, const RenderControl& control)
@@ -141,8 +142,6 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     const openvdb::math::Transform& transform = volume.grid().transform();
     const openvdb::CoordBBox valueVoxels = scene.valueVoxels();
     result.camera = Camera::resolve(s.camera, worldBoxOf(valueVoxels, transform), s.width, s.height);
-    result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
-    addAovLayers(result.image, s, effects.lights ? scene.lights.size() : 0);
     c.camera = result.camera;
     c.I0 = s.background;
     c.offset = s.offset;
@@ -156,6 +155,16 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     c.image = &result.image;
     c.control = &control;
     c.aovPerLight = wants(s, "scatter") && effects.lights && scene.lights.size() > 1;
+}
+
+/// @brief The image with its AOV layers, zeroed.
+/// @details Why after the setup: the setup's temporaries (the span mask of a production cache)
+/// are freed by then, so the image's memory does not add to theirs at the process's peak.
+void
+imageOf(RenderResult& result, const VolumeScene& scene, const RenderSettings& s, const EffectSet& effects)
+{
+    result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
+    addAovLayers(result.image, s, effects.lights ? scene.lights.size() : 0);
 }
 
 /// The medium's terms: extinction per value, albedo, constants, and the tables of the
@@ -368,8 +377,10 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     mediumOf(c, resources.tables, scene, s, effects);
     if (effects.lights) lightsOf(c, scene, s);
     voxelsOf(c, resources, scene, s, effects, control);
+    if (resources.topology) resources.topology->dropMask();
     const double setupSeconds = secondsSince(tSetup);
     control.check();
+    imageOf(result, scene, s, effects);
 
     const auto t0 = Clock::now();
     result.stats = runKernel(c, effects, s);

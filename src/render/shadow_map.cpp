@@ -76,7 +76,7 @@ blocksOfBox(const ShadowMap& map, const openvdb::BBoxd& box)
 
 /// The boxes (index space, widened by kSampleReach) of the mask's leaves and active tiles.
 std::vector<openvdb::BBoxd>
-maskBoxes(const openvdb::BoolTree& mask)
+maskBoxes(const openvdb::MaskTree& mask)
 {
     std::vector<openvdb::BBoxd> boxes;
     boxes.reserve(mask.leafCount());

@@ -34,7 +34,7 @@ LeafBricks::fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, co
     }
 }
 
-LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks, std::size_t maxBrickBytes)
+LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::MaskTree* blocks, std::size_t maxBrickBytes)
     : mTree(&tree), mIndex(kNoBrick)
 {
     std::vector<const openvdb::FloatTree::LeafNodeType*> leaves;

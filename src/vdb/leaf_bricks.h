@@ -60,7 +60,7 @@ public:
     /// are walked like the rest; bricks there keep their samples off the tree.
     /// The tree must outlive this.
     /// @param maxBrickBytes the cap on every brick's bytes above which none is made.
-    explicit LeafBricks(const openvdb::FloatTree& tree, const openvdb::BoolTree* blocks = nullptr,
+    explicit LeafBricks(const openvdb::FloatTree& tree, const openvdb::MaskTree* blocks = nullptr,
                         std::size_t maxBrickBytes = kMaxBrickBytes);
 
     const openvdb::FloatTree& tree() const { return *mTree; }

@@ -46,6 +46,6 @@ LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
 }
 
 template LeafOccupancy::LeafOccupancy(const openvdb::FloatTree&, const openvdb::CoordBBox&);
-template LeafOccupancy::LeafOccupancy(const openvdb::BoolTree&, const openvdb::CoordBBox&);
+template LeafOccupancy::LeafOccupancy(const openvdb::MaskTree&, const openvdb::CoordBBox&);
 
 } // namespace zeta

@@ -24,7 +24,7 @@ public:
     static constexpr std::uint64_t kMaxBlocks = std::uint64_t(1) << 27;
 
     /// The blocks of @a tree inside @a box (index space). valid() is false when the box is
-    /// empty or holds more than kMaxBlocks blocks. TreeT: a float tree or a boolean mask.
+    /// empty or holds more than kMaxBlocks blocks. TreeT: a float tree or a mask tree.
     template <typename TreeT>
     LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box);
 

@@ -2,6 +2,8 @@
 
 #include "core/parallel_for.h"
 
+#include <malloc.h>
+
 #include <openvdb/tools/Morphology.h>
 #include <tbb/blocked_range.h>
 
@@ -15,14 +17,14 @@ namespace zeta {
 namespace {
 
 /// Registered with the mask: each fill clears it.
-using MaskAccessor = openvdb::tree::ValueAccessor<openvdb::BoolTree>;
+using MaskAccessor = openvdb::tree::ValueAccessor<openvdb::MaskTree>;
 
 /// The edge of a tile at @a level of the mask tree (0: a voxel, 1: a leaf block, 2, 3: the
 /// internal nodes' tiles), in voxels.
 int
 tileDim(int level)
 {
-    using Upper = openvdb::BoolTree::RootNodeType::ChildNodeType;
+    using Upper = openvdb::MaskTree::RootNodeType::ChildNodeType;
     using Lower = Upper::ChildNodeType;
     constexpr int dims[] = {1, int(Lower::ChildNodeType::DIM), int(Lower::DIM), int(Upper::DIM)};
     return dims[level];
@@ -33,7 +35,7 @@ int
 valueLevel(const MaskAccessor& acc, const openvdb::Coord& c)
 {
     const int depth = acc.getValueDepth(c);
-    return depth < 0 ? -1 : int(openvdb::BoolTree::RootNodeType::LEVEL) - depth;
+    return depth < 0 ? -1 : int(openvdb::MaskTree::RootNodeType::LEVEL) - depth;
 }
 
 /// @brief Activate a shell around the box of a tile at @a level: the cubes of the next level
@@ -47,7 +49,7 @@ valueLevel(const MaskAccessor& acc, const openvdb::Coord& c)
 /// and a 4096^3 tile's shell is 128^3 cubes throughout. Spans run at most 128 voxels longer
 /// there (a damaged file's 2,000 scattered tiles of 128^3 took 600 MB and seconds otherwise).
 void
-addTileApron(openvdb::BoolTree& mask, MaskAccessor& acc, const openvdb::CoordBBox& tile, int level)
+addTileApron(openvdb::MaskTree& mask, MaskAccessor& acc, const openvdb::CoordBBox& tile, int level)
 {
     const int cubeLevel = std::max(1, level - 1), t = tileDim(cubeLevel), node = tileDim(2);
     const openvdb::Coord lo = tile.min().offsetBy(-t), hi = tile.max().offsetBy(1);
@@ -95,7 +97,7 @@ offValueTiles(const std::vector<const NodeT*>& nodes, float background)
 /// @brief Activate in @a mask the inactive values of @a tree that differ from its background:
 /// they are data too. Leaves and internal nodes are searched on all threads.
 void
-addOffValues(openvdb::BoolTree& mask, const openvdb::FloatTree& tree)
+addOffValues(openvdb::MaskTree& mask, const openvdb::FloatTree& tree)
 {
     using Tree = openvdb::FloatTree;
     using Leaf = Tree::LeafNodeType;
@@ -135,16 +137,16 @@ addOffValues(openvdb::BoolTree& mask, const openvdb::FloatTree& tree)
 
 /// Every value-carrying voxel and tile of @a grids: their active values, and their inactive
 /// values other than the background.
-std::shared_ptr<openvdb::BoolTree>
+std::shared_ptr<openvdb::MaskTree>
 valueMask(const std::vector<const openvdb::FloatGrid*>& grids)
 {
     // Active values, as a boolean topology copy. Why the first grid's copy is the mask, not a
     // union into an empty one: the union would hold a second copy of it at once.
-    auto mask = grids.empty() ? std::make_shared<openvdb::BoolTree>(false)
-                              : std::make_shared<openvdb::BoolTree>(grids[0]->tree(), false, true, openvdb::TopologyCopy());
+    auto mask = grids.empty() ? std::make_shared<openvdb::MaskTree>(false)
+                              : std::make_shared<openvdb::MaskTree>(grids[0]->tree(), false, true, openvdb::TopologyCopy());
     for (std::size_t g = 0; g < grids.size(); ++g) {
         const openvdb::FloatTree& tree = grids[g]->tree();
-        if (g > 0) mask->topologyUnion(openvdb::BoolTree(tree, false, true, openvdb::TopologyCopy()));
+        if (g > 0) mask->topologyUnion(openvdb::MaskTree(tree, false, true, openvdb::TopologyCopy()));
         addOffValues(*mask, tree);
     }
     return mask;
@@ -157,11 +159,11 @@ struct MaskTile {
 };
 
 std::vector<MaskTile>
-tilesOf(const openvdb::BoolTree& mask)
+tilesOf(const openvdb::MaskTree& mask)
 {
     std::vector<MaskTile> tiles;
     auto iter = mask.cbeginValueOn();
-    iter.setMaxDepth(openvdb::BoolTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not every voxel
+    iter.setMaxDepth(openvdb::MaskTree::ValueOnCIter::LEAF_DEPTH - 1);  // tiles, not every voxel
     for (; iter; ++iter) {
         openvdb::CoordBBox box;
         iter.getBoundingBox(box);
@@ -175,7 +177,7 @@ tilesOf(const openvdb::BoolTree& mask)
 /// @details A leaf's mask is eight 64-bit words, one per x, bit 8y + z: the -x face is word
 /// 0, the +x face word 7, the -y face bits 0-7 of each word, and so on.
 std::uint32_t
-reachedBlocks(const openvdb::BoolTree::LeafNodeType::NodeMaskType& voxels)
+reachedBlocks(const openvdb::MaskTree::LeafNodeType::NodeMaskType& voxels)
 {
     using Word = openvdb::Index64;
     Word any = 0;
@@ -202,9 +204,9 @@ reachedBlocks(const openvdb::BoolTree::LeafNodeType::NodeMaskType& voxels)
 /// are what it reads: the leaves of OpenVDB's voxel dilation, found from each leaf's faces,
 /// edges and corners (on all threads), without dilating every voxel.
 void
-addBlockApron(openvdb::BoolTree& mask)
+addBlockApron(openvdb::MaskTree& mask)
 {
-    using Leaf = openvdb::BoolTree::LeafNodeType;
+    using Leaf = openvdb::MaskTree::LeafNodeType;
     std::vector<const Leaf*> leaves;
     leaves.reserve(mask.leafCount());
     mask.getNodes(leaves);
@@ -229,7 +231,7 @@ addBlockApron(openvdb::BoolTree& mask)
 
 /// The mask for @a sampler: the value mask with, for trilinear, the apron of its voxels
 /// (as leaf blocks if @a blocks, else as voxels) and of its tiles.
-std::shared_ptr<openvdb::BoolTree>
+std::shared_ptr<openvdb::MaskTree>
 spanMask(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler, bool blocks)
 {
     auto mask = valueMask(grids);
@@ -258,11 +260,13 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
 {
     static_assert(filterRadius(SamplerKind::Trilinear) == 1, "the block apron reaches one voxel past a leaf");
     auto mask = spanMask(grids, sampler, /*blocks=*/true);
-    mMask = openvdb::BoolGrid::create(mask);
+    mMask = openvdb::MaskGrid::create(mask);
     // Why a unit transform: the walk runs on index rays, and VolumeRayIntersector refuses
     // non-uniform voxels only because of world rays, which zeta never gives it.
     mMask->setTransform(openvdb::math::Transform::createLinearTransform(1.0));
-    if (!mMask->tree().empty()) {
+    mMaskBytes = mMask->memUsage();
+    mEmpty = mMask->tree().empty();
+    if (!mEmpty) {
         // The box VolumeRayIntersector would take: its nodes' boxes, padded to [origin, origin + dim].
         mMask->tree().root().evalActiveBoundingBox(mBox, /*visitVoxels=*/false);
         mBox.max().offset(1);
@@ -274,14 +278,24 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
 openvdb::BoolTree
 SpanTopology::voxelMask() const
 {
-    return *spanMask(mGrids, mSampler, /*blocks=*/false);
+    return openvdb::BoolTree(*spanMask(mGrids, mSampler, /*blocks=*/false), false, true, openvdb::TopologyCopy());
+}
+
+void
+SpanTopology::dropMask()
+{
+    if (!occupancy() || !mMask) return;
+    mMask.reset();
+    // Why trim: the tree's hundreds of thousands of small nodes go back to malloc, which
+    // would keep their pages; given back to the system, the image buffers allocated next
+    // do not add to the process's peak (the cloud's: 542 MB -> see the README).
+    ::malloc_trim(0);
 }
 
 std::size_t
 SpanTopology::memoryBytes() const
 {
-    return mMask->memUsage() + (mOccupancy ? mOccupancy->memoryBytes() : 0) +
-           (mIntersector ? sizeof(Intersector) + mMask->memUsage() : 0);
+    return mMaskBytes + (mOccupancy ? mOccupancy->memoryBytes() : 0) + (mIntersector ? sizeof(Intersector) + mMaskBytes : 0);
 }
 
 } // namespace zeta

@@ -27,7 +27,7 @@ class SpanTopology {
 public:
     using Ray = openvdb::math::Ray<double>;
     /// NodeLevel 0: spans are resolved to leaf nodes (8^3 voxels) and leaf-sized tiles.
-    using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::BoolGrid, 0, Ray>;
+    using Intersector = openvdb::tools::VolumeRayIntersector<openvdb::MaskGrid, 0, Ray>;
 
     SpanTopology(const openvdb::FloatGrid& density, SamplerKind sampler);
     /// @brief The union of several grids' masks, which share one index space (a density grid
@@ -36,10 +36,17 @@ public:
 
     SamplerKind sampler() const { return mSampler; }
     /// True if no voxel carries a value: every ray sees only background.
-    bool empty() const { return mMask->tree().empty(); }
+    bool empty() const { return mEmpty; }
     /// The dilated mask, in the density grid's index space (its leaves and tiles, not its
-    /// voxels, are what it says).
-    const openvdb::BoolGrid& mask() const { return *mMask; }
+    /// voxels, are what it says); until dropMask() frees it.
+    const openvdb::MaskGrid& mask() const { return *mMask; }
+    /// @brief Free the mask's tree where the bitmap serves every walk (occupancy() is set):
+    /// once the bricks, shadow caches and maps are built, nothing reads it. Elsewhere a no-op.
+    /// @details Why: on a production cache it is the largest side structure (37 MiB of the
+    /// 241 MB cloud's), and the image buffers are allocated after it.
+    void dropMask();
+    /// Whether the mask is still held (false after dropMask() freed it).
+    bool holdsMask() const { return mMask != nullptr; }
     /// @brief The mask to the voxel: the value-carrying voxels and tiles and, for trilinear,
     /// OpenVDB's one-voxel dilation of the voxels and the tiles' block apron. Made on each
     /// call (it costs a dilation of every voxel), for what needs voxels: the shadow cache.
@@ -55,13 +62,16 @@ public:
     /// The mask's leaf blocks as a bitmap over bbox(), for walks that test a bit instead of
     /// probing the tree; nullptr where the box is too large for one.
     const LeafOccupancy* occupancy() const { return mOccupancy && mOccupancy->valid() ? &*mOccupancy : nullptr; }
-    /// Bytes of the mask, its bitmap and the intersector's copy of the mask.
+    /// Bytes of the mask (as built, whether or not dropped since), its bitmap and the
+    /// intersector's copy of the mask.
     std::size_t memoryBytes() const;
 
 private:
     SamplerKind mSampler;
     std::vector<const openvdb::FloatGrid*> mGrids;
-    openvdb::BoolGrid::Ptr mMask;
+    openvdb::MaskGrid::Ptr mMask;
+    std::size_t mMaskBytes = 0;
+    bool mEmpty = true;
     openvdb::CoordBBox mBox;
     std::unique_ptr<Intersector> mIntersector;
     std::optional<LeafOccupancy> mOccupancy;

@@ -24,8 +24,9 @@ namespace span_topology_test {
 using openvdb::Coord;
 
 /// The leaf blocks @a mask holds in a leaf or an active tile (tiles as their blocks).
+template <typename TreeT>
 std::set<std::tuple<int, int, int>>
-coveredBlocks(const openvdb::BoolTree& mask)
+coveredBlocks(const TreeT& mask)
 {
     std::set<std::tuple<int, int, int>> blocks;
     for (auto leaf = mask.cbeginLeaf(); leaf; ++leaf) {

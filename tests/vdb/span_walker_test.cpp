@@ -530,6 +530,54 @@ TEST(SpanWalker, IslandsTooFarApartForTheBitmapAreWalkedByTheIntersector)
     }
 }
 
+TEST(SpanWalker, WalksAfterTheMaskIsDroppedGiveTheSameSpans)
+{
+    // dropMask frees the tree where the bitmap serves, and keeps it where the walks need it.
+    auto grid = test::fogSphere(12.0f, openvdb::Vec3f(0.0f));
+    grid->tree().addTile(1, Coord(-48, 0, 0), 0.5f, true);
+    for (const SamplerKind kind : {SamplerKind::Trilinear, SamplerKind::Nearest}) {
+        SpanTopology topology(*grid, kind);
+        const std::size_t bytes = topology.memoryBytes();
+        std::vector<std::vector<Span>> before;
+        std::mt19937_64 rng(9);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        std::vector<std::pair<Vec3d, Vec3d>> rays;
+        for (int n = 0; n < 200; ++n) rays.emplace_back(Vec3d(u(rng), u(rng), u(rng)).unitSafe() * 80.0, Vec3d(u(rng), u(rng), u(rng)));
+        const auto walk = [&](const SpanTopology& t) {
+            std::vector<std::vector<Span>> spans;
+            SpanWalker walker(t);
+            for (const auto& [origin, target] : rays) {
+                walker.start(origin, (target * 10.0 - origin).unitSafe(), 200.0);
+                spans.emplace_back();
+                while (auto s = walker.next()) spans.back().push_back(*s);
+            }
+            return spans;
+        };
+        before = walk(topology);
+        std::size_t spans = 0;
+        for (const auto& b : before) spans += b.size();
+        EXPECT_GT(spans, rays.size() / 2) << name(kind);
+        topology.dropMask();
+        EXPECT_FALSE(topology.holdsMask()) << name(kind);
+        EXPECT_EQ(topology.memoryBytes(), bytes) << name(kind) << ": the stats report the mask as built";
+        const auto after = walk(topology);
+        ASSERT_EQ(after.size(), before.size());
+        for (std::size_t r = 0; r < after.size(); ++r) {
+            ASSERT_EQ(after[r].size(), before[r].size()) << name(kind) << " ray " << r;
+            for (std::size_t k = 0; k < after[r].size(); ++k) {
+                EXPECT_EQ(after[r][k].t0, before[r][k].t0) << name(kind) << " ray " << r;
+                EXPECT_EQ(after[r][k].t1, before[r][k].t1) << name(kind) << " ray " << r;
+            }
+        }
+    }
+    auto far = openvdb::FloatGrid::create(0.0f);
+    far->tree().setValue(Coord(1, 1, 1), 1.0f);
+    far->tree().setValue(Coord(6001, 6001, 6001), 1.0f);
+    SpanTopology kept(*far, SamplerKind::Trilinear);
+    kept.dropMask();
+    EXPECT_TRUE(kept.holdsMask()) << "no bitmap: the intersector walks the mask";
+}
+
 TEST(SpanWalker, ReversedRayGivesMirroredSpans)
 {
     const Walkable w(twoIslands());
