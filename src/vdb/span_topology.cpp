@@ -287,8 +287,8 @@ SpanTopology::dropMask()
     if (!occupancy() || !mMask) return;
     mMask.reset();
     // Why trim: the tree's hundreds of thousands of small nodes go back to malloc, which
-    // would keep their pages; given back to the system, the image buffers allocated next
-    // do not add to the process's peak (the cloud's: 542 MB -> see the README).
+    // would keep their pages; given back to the system, the image buffers allocated next do
+    // not add to the process's peak (the 241 MB cloud at 1920x1080: 529 -> 501 MiB).
     ::malloc_trim(0);
 }
 
