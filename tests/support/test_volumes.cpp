@@ -3,12 +3,14 @@
 #include "vdb/grid_catalog.h"
 
 #include <openvdb/io/File.h>
+#include <openvdb/io/Stream.h>
 #include <openvdb/tools/LevelSetSphere.h>
 #include <openvdb/tools/LevelSetUtil.h>
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 namespace zeta::test {
@@ -117,6 +119,16 @@ writeVdb(const std::string& path, const openvdb::GridPtrVec& grids)
     openvdb::io::File file(path);
     file.write(grids);
     file.close();
+}
+
+openvdb::GridPtrVec
+readVdbIfThere(const std::string& path)
+{
+    initOpenVdb();
+    if (!std::filesystem::exists(path)) return {};
+    std::ifstream in(path, std::ios::binary);
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    return *stream.getGrids();
 }
 
 std::string

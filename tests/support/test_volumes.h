@@ -41,6 +41,9 @@ RenderJob vdbRenderJob(int width, int height, const openvdb::Vec3d& translate);
 /// Write @a grids to @a path as a .vdb file.
 void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids);
 
+/// Every grid of the .vdb file @a path, read whole; none if there is no such file.
+openvdb::GridPtrVec readVdbIfThere(const std::string& path);
+
 /// A fresh empty folder under the system temp folder, named after the running test.
 std::string scratchFolder();
 

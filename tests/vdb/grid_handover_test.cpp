@@ -10,12 +10,9 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-#include <openvdb/io/Stream.h>
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -178,11 +175,8 @@ TEST(GridHandOver, TheRealFilesComeBackEqual)
     test::initOpenVdb();
     int files = 0;
     for (const char* name : {"smoke1.vdb", "usd_density_heat.vdb", "sphere_levelset.vdb", "cube_levelset.vdb"}) {
-        const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + name;
-        if (!std::filesystem::exists(path)) continue;
-        std::ifstream in(path, std::ios::binary);
-        openvdb::io::Stream stream(in, /*delayLoad=*/false);
-        const openvdb::GridPtrVec grids = *stream.getGrids();
+        const openvdb::GridPtrVec grids = test::readVdbIfThere(std::string(ZETA_SHARED_ASSETS) + "/" + name);
+        if (grids.empty()) continue;
         const auto back = roundTrip(grids);
         ASSERT_EQ(back.size(), grids.size()) << name;
         for (std::size_t i = 0; i < grids.size(); ++i) expectSameGrid(*grids[i], *back[i], std::string(name) + ":" + grids[i]->getName());

@@ -8,12 +8,8 @@
 
 #include "support/test_volumes.h"
 
-#include <openvdb/io/Stream.h>
-
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <string>
 #include <tuple>
@@ -97,11 +93,9 @@ TEST(SpanTopology, TheBlockApronMatchesTheDilationOnTheRealFiles)
     test::initOpenVdb();
     int files = 0;
     for (const char* name : {"smoke1.vdb", "usd_density_heat.vdb", "sphere_levelset.vdb", "cube_levelset.vdb"}) {
-        const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + name;
-        if (!std::filesystem::exists(path)) continue;
-        std::ifstream in(path, std::ios::binary);
-        openvdb::io::Stream stream(in, /*delayLoad=*/false);
-        for (const auto& base : *stream.getGrids()) {
+        const openvdb::GridPtrVec grids = test::readVdbIfThere(std::string(ZETA_SHARED_ASSETS) + "/" + name);
+        if (grids.empty()) continue;
+        for (const auto& base : grids) {
             if (const auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base)) {
                 expectSameBlocksAsTheVoxelDilation(*grid, std::string(name) + ":" + grid->getName());
             }
