@@ -4,6 +4,7 @@
 /// choice the caller made; without the command line it says so in one line.
 
 #include "support/cli_runner.h"
+#include "support/test_volumes.h"
 
 #include <gtest/gtest.h>
 
@@ -16,15 +17,14 @@
 namespace zeta::test {
 namespace launcher_cli_test {
 
-/// A copy of the launcher in a folder of its own, beside a stand-in for the command line
-/// that prints its environment's tunables and its arguments.
+/// A copy of the launcher in a folder of this test's own (tests run side by side), beside a
+/// stand-in for the command line that prints its environment's tunables and its arguments.
 struct LauncherCopy {
-    std::string folder = ::testing::TempDir() + "launcher_cli_test";
+    std::string folder = scratchFolder();
     std::string launcher = folder + "/zeta";
 
     explicit LauncherCopy(bool withCommandLine)
     {
-        std::filesystem::remove_all(folder);
         std::filesystem::create_directories(folder + "/libexec/zeta");
         std::filesystem::copy_file(ZETA_EXE, launcher);
         if (!withCommandLine) return;
