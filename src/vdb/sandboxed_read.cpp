@@ -363,8 +363,8 @@ SandboxedReader::read(const std::string& path, OwnedFd* handOver, ReadPurpose pu
     Verdict verdict;
     std::string reason;
     OwnedFd written;
-    if (!writeAll(mChannel, &purpose, sizeof(purpose), true) || !sendText(mChannel, path) || !receiveWithFd(mChannel, &verdict, sizeof(verdict), written) ||
-        !receiveText(mChannel, reason)) {
+    if (!writeAll(mChannel, &purpose, sizeof(purpose), true) || !sendText(mChannel, path) ||
+        !receiveWithFd(mChannel, &verdict, sizeof(verdict), written) || !receiveText(mChannel, reason)) {
         // The reader process is gone (killed from outside): reads go on unsandboxed.
         ::close(mChannel);
         mChannel = -1;

@@ -142,8 +142,9 @@ valueMask(const std::vector<const openvdb::FloatGrid*>& grids)
 {
     // Active values, as a boolean topology copy. Why the first grid's copy is the mask, not a
     // union into an empty one: the union would hold a second copy of it at once.
-    auto mask = grids.empty() ? std::make_shared<openvdb::MaskTree>(false)
-                              : std::make_shared<openvdb::MaskTree>(grids[0]->tree(), false, true, openvdb::TopologyCopy());
+    auto mask = grids.empty()
+                    ? std::make_shared<openvdb::MaskTree>(false)
+                    : std::make_shared<openvdb::MaskTree>(grids[0]->tree(), false, true, openvdb::TopologyCopy());
     for (std::size_t g = 0; g < grids.size(); ++g) {
         const openvdb::FloatTree& tree = grids[g]->tree();
         if (g > 0) mask->topologyUnion(openvdb::MaskTree(tree, false, true, openvdb::TopologyCopy()));
@@ -295,7 +296,8 @@ SpanTopology::dropMask()
 std::size_t
 SpanTopology::memoryBytes() const
 {
-    return mMaskBytes + (mOccupancy ? mOccupancy->memoryBytes() : 0) + (mIntersector ? sizeof(Intersector) + mMaskBytes : 0);
+    return mMaskBytes + (mOccupancy ? mOccupancy->memoryBytes() : 0) +
+           (mIntersector ? sizeof(Intersector) + mMaskBytes : 0);
 }
 
 } // namespace zeta
