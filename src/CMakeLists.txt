@@ -3,6 +3,7 @@
 # sample -> zeta/g -> pixel -> file.
 add_library(zeta_lib SHARED
   vdb/density_volume.cpp
+  vdb/file_read_buffer.cpp
   vdb/grid_catalog.cpp
   vdb/grid_handover.cpp
   vdb/sandboxed_read.cpp
@@ -11,6 +12,7 @@ add_library(zeta_lib SHARED
   vdb/dense_grid.cpp
   vdb/leaf_bricks.cpp
   vdb/leaf_occupancy.cpp
+  vdb/light_columns.cpp
   vdb/vdb_file.cpp
   generate/fractal_cloud.cpp
   integrate/optical_table.cpp

@@ -29,6 +29,9 @@ else()
     vdb/span_walker_test.cpp
     vdb/leaf_bricks_test.cpp
     vdb/leaf_occupancy_test.cpp
+    vdb/light_columns_test.cpp
+    vdb/file_read_buffer_test.cpp
+    vdb/voxel_validation_test.cpp
     vdb/density_volume_test.cpp
     vdb/sandboxed_read_test.cpp
     vdb/grid_handover_test.cpp
@@ -53,6 +56,7 @@ else()
     generate/fractal_cloud_test.cpp
     cli/front_end_test.cpp
     image/image_parts_test.cpp
+    image/image_io_test.cpp
     render/render_budget_test.cpp
     api/render_api_test.cpp
     api/frame_sequence_test.cpp

@@ -9,8 +9,10 @@
 namespace zeta {
 
 /// @brief Float RGBA OpenEXR (ZIP), with the image's metadata as string attributes.
+/// @param threads how many threads compress its blocks of scanlines at once (OpenEXR's
+/// thread pool); 1 compresses them on the calling thread. The file is the same either way.
 /// @throw InputError naming the file if it cannot be written.
-void writeExr(const Image& image, const std::string& path);
+void writeExr(const Image& image, const std::string& path, int threads = 1);
 
 /// @brief 8-bit sRGB preview (RGB, clamped to [0, 1] before encoding).
 /// @throw InputError naming the file if it cannot be written.

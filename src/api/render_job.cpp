@@ -298,7 +298,7 @@ writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
         if (hasExtension(out.path, ".exr")) {
-            writeExr(withLayers(output.image, out.aovs), out.path);
+            writeExr(withLayers(output.image, out.aovs), out.path, output.stats.threads);
         } else {
             writePng(output.image, out.path);
         }

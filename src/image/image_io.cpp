@@ -8,6 +8,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <png.h>
 
@@ -19,7 +20,7 @@
 namespace zeta {
 
 void
-writeExr(const Image& image, const std::string& path)
+writeExr(const Image& image, const std::string& path, int threads)
 {
     writeAtomically(path, [&](const std::string& tmp) {
         try {
@@ -46,7 +47,11 @@ writeExr(const Image& image, const std::string& path)
                 fb.insert(name, Imf::Slice(Imf::FLOAT, layerBase, sizeof(float), sizeof(float) * image.width));
             }
 
-            Imf::OutputFile file(tmp.c_str(), header);
+            // Why threads: zlib on a 1920x1080 RGBA image took a tenth of a second on one. The
+            // blocks go to OpenEXR's global pool, which has none unless asked; it is raised to
+            // @a threads, never lowered below what the caller (or a pipeline) set.
+            if (threads > 1 && Imf::globalThreadCount() < threads) Imf::setGlobalThreadCount(threads);
+            Imf::OutputFile file(tmp.c_str(), header, threads > 1 ? threads : 0);
             file.setFrameBuffer(fb);
             file.writePixels(image.height);
         } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "vdb/grid_catalog.h"
 
+#include "vdb/file_read_buffer.h"
 #include "vdb/grid_handover.h"
 #include "vdb/sandboxed_read.h"
 #include "zeta/error.h"
@@ -12,7 +13,6 @@
 #include <openvdb/io/Stream.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -52,7 +52,8 @@ readGrids(const std::string& path)
     // Why a stream that throws, not io::File: io::File ignores short reads, so a
     // truncated file gave garbage counts (endless loops, huge allocations) or grids
     // silently missing their voxels. This stream stops at the first missing byte.
-    std::ifstream in(path, std::ios::binary);
+    FileReadBuffer file(path);
+    std::istream in(&file);
     in.exceptions(std::ios::failbit | std::ios::badbit);
     openvdb::io::Stream stream(in, /*delayLoad=*/false);
     return *stream.getGrids();

@@ -8,17 +8,20 @@ template <typename TreeT>
 LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
 {
     if (box.empty()) return;
-    mMin = openvdb::Coord(box.min().x() >> kLog2Dim, box.min().y() >> kLog2Dim, box.min().z() >> kLog2Dim);
-    mMax = openvdb::Coord((box.max().x() >> kLog2Dim) + 1, (box.max().y() >> kLog2Dim) + 1,
-                          (box.max().z() >> kLog2Dim) + 1);
+    // The box's blocks (a bit each is set only for these), and the regions holding them.
+    const openvdb::Coord lo(box.min().x() >> kLog2Dim, box.min().y() >> kLog2Dim, box.min().z() >> kLog2Dim);
+    const openvdb::Coord hi(box.max().x() >> kLog2Dim, box.max().y() >> kLog2Dim, box.max().z() >> kLog2Dim);
+    mMin = openvdb::Coord(box.min().x() >> kLog2Region, box.min().y() >> kLog2Region, box.min().z() >> kLog2Region);
+    mMax = openvdb::Coord((box.max().x() >> kLog2Region) + 1, (box.max().y() >> kLog2Region) + 1,
+                          (box.max().z() >> kLog2Region) + 1);
     mDim = mMax - mMin;
-    const std::uint64_t blocks = std::uint64_t(mDim.x()) * std::uint64_t(mDim.y()) * std::uint64_t(mDim.z());
-    if (blocks > kMaxBlocks) return;
-    mBits.assign((blocks + 63) / 64, 0);
+    const std::uint64_t words = std::uint64_t(mDim.x()) * std::uint64_t(mDim.y()) * std::uint64_t(mDim.z());
+    if (words > kMaxBlocks >> (3 * kLog2WordDim)) return;
+    mWords.assign(words, 0);
 
     auto inside = [&](const openvdb::Coord& b) {
-        return b.x() >= mMin.x() && b.y() >= mMin.y() && b.z() >= mMin.z() && b.x() < mMax.x() && b.y() < mMax.y() &&
-               b.z() < mMax.z();
+        return b.x() >= lo.x() && b.y() >= lo.y() && b.z() >= lo.z() && b.x() <= hi.x() && b.y() <= hi.y() &&
+               b.z() <= hi.z();
     };
     for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
         const openvdb::Coord o = leaf->origin();
@@ -32,14 +35,13 @@ LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
         openvdb::CoordBBox tile;
         it.getBoundingBox(tile);
         // The tile's blocks inside the box.
-        const openvdb::Coord lo(std::max(tile.min().x() >> kLog2Dim, mMin.x()), std::max(tile.min().y() >> kLog2Dim, mMin.y()),
-                                std::max(tile.min().z() >> kLog2Dim, mMin.z()));
-        const openvdb::Coord hi(std::min(tile.max().x() >> kLog2Dim, mMax.x() - 1),
-                                std::min(tile.max().y() >> kLog2Dim, mMax.y() - 1),
-                                std::min(tile.max().z() >> kLog2Dim, mMax.z() - 1));
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-            for (int y = lo.y(); y <= hi.y(); ++y) {
-                for (int z = lo.z(); z <= hi.z(); ++z) set(openvdb::Coord(x, y, z));
+        const openvdb::Coord a(std::max(tile.min().x() >> kLog2Dim, lo.x()), std::max(tile.min().y() >> kLog2Dim, lo.y()),
+                               std::max(tile.min().z() >> kLog2Dim, lo.z()));
+        const openvdb::Coord b(std::min(tile.max().x() >> kLog2Dim, hi.x()), std::min(tile.max().y() >> kLog2Dim, hi.y()),
+                               std::min(tile.max().z() >> kLog2Dim, hi.z()));
+        for (int x = a.x(); x <= b.x(); ++x) {
+            for (int y = a.y(); y <= b.y(); ++y) {
+                for (int z = a.z(); z <= b.z(); ++z) set(openvdb::Coord(x, y, z));
             }
         }
     }

@@ -1,23 +1,33 @@
 #pragma once
 /// @file leaf_occupancy.h
-/// @brief Which 8^3 blocks of a tree hold a leaf or lie in an active tile, as a bitmap, and
-/// the leaf-level spans of a ray through them: VolumeRayIntersector::hits without the tree.
+/// @brief Which 8^3 blocks of a tree hold a leaf or lie in an active tile, as a bitmap whose
+/// words are 32^3 regions, and the leaf-level spans of a ray through them:
+/// VolumeRayIntersector::hits without the tree.
+
+#include "core/convention.h"
 
 #include <openvdb/math/DDA.h>
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace zeta {
 
 /// @brief A bit per 8^3 block of an index box: set where the tree has a leaf node there or
 /// the block lies in an active tile (what OpenVDB's leaf-level VolumeHDDA counts as a hit).
-/// @details hits() walks the same leaf-level DDA (math::DDA<Ray, 3>) as VolumeRayIntersector
-/// over the whole ray at once and merges runs of set blocks into spans by the same rules, so
-/// the spans agree with the intersector's to rounding (it restarts its DDA at every internal
-/// node). A bit test replaces the accessor probes of every level: for rays that all start
-/// inside the volume (shadow rays) that is most of the cost of a span walk.
+/// @details A 64-bit word holds the 4^3 blocks of an aligned 32^3 region, so a ray's
+/// neighbouring blocks share a word (and its cache line), and a zero word is an empty region.
+/// Why: a production cache fills about 1% of its box, and with a bit per block in rows the
+/// bits of a ray's blocks missed the cache at nearly every step.
+/// hits() walks the same leaf-level DDA (math::DDA<Ray, 3>) as VolumeRayIntersector inside the
+/// regions a region-level DDA finds set, and merges runs of set blocks into spans by the same
+/// rules, so the spans agree with the intersector's to rounding (it restarts its DDA at every
+/// internal node too). A bit test replaces the accessor probes of every level: for rays that
+/// all start inside the volume (shadow rays) that is most of the cost of a span walk.
 class LeafOccupancy {
 public:
     /// Largest bitmap built, in blocks (16 MiB of bits); a box past it is refused.
@@ -28,20 +38,25 @@ public:
     template <typename TreeT>
     LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box);
 
-    bool valid() const { return !mBits.empty(); }
+    bool valid() const { return !mWords.empty(); }
     /// Bytes of the bitmap.
-    std::size_t memoryBytes() const { return mBits.capacity() * sizeof(std::uint64_t); }
+    std::size_t memoryBytes() const { return mWords.capacity() * sizeof(std::uint64_t); }
 
     /// Whether the block holding index coordinate @a ijk is set; false outside the box.
     bool occupied(const openvdb::Coord& ijk) const
     {
-        const openvdb::Coord b(ijk.x() >> kLog2Dim, ijk.y() >> kLog2Dim, ijk.z() >> kLog2Dim);
-        if (b.x() < mMin.x() || b.y() < mMin.y() || b.z() < mMin.z() || b.x() >= mMax.x() || b.y() >= mMax.y() ||
-            b.z() >= mMax.z()) {
-            return false;
-        }
-        const std::uint64_t i = bitOf(b);
-        return (mBits[i >> 6] >> (i & 63)) & 1u;
+        const std::uint64_t w = wordOf(ijk);
+        if (w == kOutside) return false;
+        const int bit = ((ijk.x() >> kLog2Dim) & kWordMask) << (2 * kLog2WordDim) |
+                        ((ijk.y() >> kLog2Dim) & kWordMask) << kLog2WordDim | ((ijk.z() >> kLog2Dim) & kWordMask);
+        return (mWords[w] >> bit) & 1u;
+    }
+
+    /// Whether the 32^3 region holding index coordinate @a ijk has a set block; false outside.
+    bool regionOccupied(const openvdb::Coord& ijk) const
+    {
+        const std::uint64_t w = wordOf(ijk);
+        return w != kOutside && mWords[w] != 0;
     }
 
     /// @brief The spans of @a ray (already clipped to the box, its times set) through set
@@ -51,38 +66,105 @@ public:
     {
         using TimeSpan = typename RayT::TimeSpan;
         times.clear();
-        openvdb::math::DDA<RayT, kLog2Dim> dda(ray);
         TimeSpan t(-1, -1);
+        openvdb::math::DDA<RayT, kLog2Region> region(ray);
         do {
-            if (occupied(dda.voxel())) {
-                if (t.t0 < 0) t.t0 = dda.time();  // the first set block of a run
-            } else if (t.t0 >= 0) {
-                t.t1 = dda.time();  // the run ends where an unset block begins
-                if (t.valid()) times.push_back(t);
-                t.set(-1, -1);
+            if (!regionOccupied(region.voxel())) {
+                if (t.t0 >= 0) {
+                    t.t1 = region.time();  // the run ends where an empty region begins
+                    if (t.valid()) times.push_back(t);
+                    t.set(-1, -1);
+                }
+                continue;
             }
-        } while (dda.step());
-        if (t.t0 >= 0) t.t1 = dda.maxTime();
+            openvdb::math::DDA<RayT, kLog2Dim> dda(ray, region.time(), region.next());
+            do {
+                if (occupied(dda.voxel())) {
+                    if (t.t0 < 0) t.t0 = dda.time();  // the first set block of a run
+                } else if (t.t0 >= 0) {
+                    t.t1 = dda.time();  // the run ends where an unset block begins
+                    if (t.valid()) times.push_back(t);
+                    t.set(-1, -1);
+                }
+            } while (dda.step());
+        } while (region.step());
+        if (t.t0 >= 0) t.t1 = ray.t1();
         if (t.valid()) times.push_back(t);
     }
 
-private:
-    static constexpr int kLog2Dim = 3;
-
-    std::uint64_t bitOf(const openvdb::Coord& b) const
+    /// @brief Call @a f(k, q, ijk) for every point q = ray(k h) of the lattice k = ceil(t0 / h),
+    /// ... while k h <= min(t1, @a tEnd), whose cell ijk (floor of q) lies in a set block, in
+    /// order, until @a f returns false. The points of an empty region are passed over a region
+    /// at a time. @a ray is clipped to the box and has its times set; @a h > 0, in the ray's
+    /// time units; @a tEnd a time past which the caller knows no block is set along the ray.
+    template <typename RayT, typename F>
+    void forEachOccupiedLatticePoint(const RayT& ray, double h, double tEnd, F&& f) const
     {
-        return (std::uint64_t(b.x() - mMin.x()) * std::uint64_t(mDim.y()) + std::uint64_t(b.y() - mMin.y())) *
-                   std::uint64_t(mDim.z()) +
-               std::uint64_t(b.z() - mMin.z());
+        const double t1 = std::min(ray.t1(), tEnd);
+        for (double k = std::ceil(ray.t0() / h); k * h <= t1; ++k) {
+            const openvdb::Vec3d q = ray(k * h);
+            const openvdb::Coord ijk = trilinearCell(q);
+            if (occupied(ijk)) {
+                if (!f(k, q, ijk)) return;
+                continue;
+            }
+            if (regionOccupied(ijk)) continue;
+            // Every point before the region's exit lies in it (a box is convex), so none of
+            // them is set; the slack keeps a point just past the exit from being passed over
+            // by the rounding of the exit time.
+            const double next = std::ceil((regionExit(ray, ijk) - kRegionExitSlack) / h);
+            if (next - 1.0 > k) k = next - 1.0;
+        }
     }
+
+private:
+    static constexpr int kLog2Dim = 3;       ///< a block is a leaf's 8^3 voxels
+    static constexpr int kLog2WordDim = 2;   ///< a word is 4^3 blocks
+    static constexpr int kWordMask = (1 << kLog2WordDim) - 1;
+    static constexpr int kLog2Region = kLog2Dim + kLog2WordDim;  ///< a region (a word) is 32^3 voxels
+    static constexpr std::uint64_t kOutside = ~std::uint64_t(0);
+    /// Ray time short of a region's exit (in the ray's units, voxels for an index ray) under
+    /// which a lattice point is taken to be inside: far above the rounding of the exit time,
+    /// far below any lattice spacing.
+    static constexpr double kRegionExitSlack = 1e-3;
+
+    /// The word of the region holding index coordinate @a ijk, or kOutside.
+    std::uint64_t wordOf(const openvdb::Coord& ijk) const
+    {
+        const openvdb::Coord r(ijk.x() >> kLog2Region, ijk.y() >> kLog2Region, ijk.z() >> kLog2Region);
+        if (r.x() < mMin.x() || r.y() < mMin.y() || r.z() < mMin.z() || r.x() >= mMax.x() || r.y() >= mMax.y() ||
+            r.z() >= mMax.z()) {
+            return kOutside;
+        }
+        return (std::uint64_t(r.x() - mMin.x()) * std::uint64_t(mDim.y()) + std::uint64_t(r.y() - mMin.y())) *
+                   std::uint64_t(mDim.z()) +
+               std::uint64_t(r.z() - mMin.z());
+    }
+
+    /// The time at which @a ray leaves the region holding @a ijk (infinite along no axis).
+    template <typename RayT>
+    static double regionExit(const RayT& ray, const openvdb::Coord& ijk)
+    {
+        constexpr int D = 1 << kLog2Region;
+        double t = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            const int lo = (ijk[a] >> kLog2Region) << kLog2Region;
+            if (ray.dir()[a] > 0.0) t = std::min(t, (lo + D - ray.eye()[a]) * ray.invDir()[a]);
+            if (ray.dir()[a] < 0.0) t = std::min(t, (lo - ray.eye()[a]) * ray.invDir()[a]);
+        }
+        return t;
+    }
+
+    /// Set block @a b (in block coordinates, inside the box).
     void set(const openvdb::Coord& b)
     {
-        const std::uint64_t i = bitOf(b);
-        mBits[i >> 6] |= std::uint64_t(1) << (i & 63);
+        const openvdb::Coord voxel(b.x() << kLog2Dim, b.y() << kLog2Dim, b.z() << kLog2Dim);
+        const int bit = (b.x() & kWordMask) << (2 * kLog2WordDim) | (b.y() & kWordMask) << kLog2WordDim | (b.z() & kWordMask);
+        mWords[wordOf(voxel)] |= std::uint64_t(1) << bit;
     }
 
-    openvdb::Coord mMin, mMax, mDim;  ///< in blocks; mMax exclusive
-    std::vector<std::uint64_t> mBits;
+    openvdb::Coord mMin, mMax, mDim;  ///< in regions; mMax exclusive
+    std::vector<std::uint64_t> mWords;
 };
 
 } // namespace zeta

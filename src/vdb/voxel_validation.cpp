@@ -6,6 +6,8 @@
 #include <tbb/blocked_range.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -84,34 +86,62 @@ reduceParts(std::size_t n, const Scan& scan)
 
 /// The values of one leaf: its range, the box of its voxels that are active or not
 /// background, and its bad voxels.
+/// @details Why lanes and masks: the scan reads every voxel of the file, so it runs at memory
+/// speed only when the compiler can keep it in vector registers: kLanes running minima and
+/// maxima, one flag for any bad voxel (the rare leaf that has one is scanned again, voxel by
+/// voxel, for the counts and examples), and a bit per voxel that carries a value, from which
+/// the box comes by word operations. voxel i of a leaf is x = i >> 6, y = (i >> 3) & 7, z = i & 7.
 void
 scanLeaf(const openvdb::FloatTree::LeafNodeType& leaf, float background, ValuePart& part)
 {
     using Leaf = openvdb::FloatTree::LeafNodeType;
+    static_assert(Leaf::LOG2DIM == 3, "a word of the value mask is one x slice of the leaf");
+    constexpr int kLanes = 16, kWords = int(Leaf::SIZE / 64);
     const float* v = leaf.buffer().data();
-    const auto& on = leaf.getValueMask();
-    int lo[3] = {Leaf::DIM, Leaf::DIM, Leaf::DIM}, hi[3] = {-1, -1, -1};
-    for (openvdb::Index i = 0; i < Leaf::SIZE; ++i) {
-        const float x = v[i];
-        part.lo = std::min(part.lo, x);
-        part.hi = std::max(part.hi, x);
-        // Why one test first: a sound voxel is finite and >= 0, and NaN fails every compare.
-        if (!(x >= 0.0f && x <= std::numeric_limits<float>::max())) {
-            count(part.bad, classify(x), 1, leaf.offsetToGlobalCoord(i));
+    float lo[kLanes], hi[kLanes];
+    std::fill(lo, lo + kLanes, part.lo);
+    std::fill(hi, hi + kLanes, part.hi);
+    int bad = 0;
+    std::uint64_t carries[kWords], any = 0;
+    for (int w = 0; w < kWords; ++w) {
+        std::uint64_t bits = 0;
+        for (int j = 0; j < 64; j += kLanes) {
+            for (int k = 0; k < kLanes; ++k) {
+                const float x = v[w * 64 + j + k];
+                lo[k] = x < lo[k] ? x : lo[k];
+                hi[k] = x > hi[k] ? x : hi[k];
+                // A sound voxel is finite and >= 0; NaN fails every compare.
+                bad |= !(x >= 0.0f && x <= std::numeric_limits<float>::max());
+                bits |= std::uint64_t(x != background) << (j + k);
+            }
         }
-        if (on.isOn(i) || x != background) {
-            const int c[3] = {int(i >> 2 * Leaf::LOG2DIM), int((i >> Leaf::LOG2DIM) & (Leaf::DIM - 1)),
-                              int(i & (Leaf::DIM - 1))};
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], c[a]);
-                hi[a] = std::max(hi[a], c[a]);
+        carries[w] = bits | leaf.getValueMask().getWord<std::uint64_t>(w);
+        any |= carries[w];
+    }
+    for (int k = 0; k < kLanes; ++k) {
+        part.lo = lo[k] < part.lo ? lo[k] : part.lo;
+        part.hi = hi[k] > part.hi ? hi[k] : part.hi;
+    }
+    if (bad) {
+        for (openvdb::Index i = 0; i < Leaf::SIZE; ++i) {
+            if (!(v[i] >= 0.0f && v[i] <= std::numeric_limits<float>::max())) {
+                count(part.bad, classify(v[i]), 1, leaf.offsetToGlobalCoord(i));
             }
         }
     }
-    if (hi[0] >= 0) {
-        const openvdb::Coord o = leaf.origin();
-        part.box.expand(openvdb::CoordBBox(o.offsetBy(lo[0], lo[1], lo[2]), o.offsetBy(hi[0], hi[1], hi[2])));
-    }
+    if (any == 0) return;
+    // x: the first and last slice with a bit; y: the bytes of all slices together; z: the bits
+    // of all their bytes together.
+    int x0 = 0, x1 = kWords - 1;
+    while (carries[x0] == 0) ++x0;
+    while (carries[x1] == 0) --x1;
+    std::uint64_t z = any | any >> 32;
+    z |= z >> 16;
+    z = (z | z >> 8) & 0xffu;
+    const int y0 = std::countr_zero(any) >> 3, y1 = (63 - std::countl_zero(any)) >> 3;
+    const int z0 = std::countr_zero(z), z1 = 63 - std::countl_zero(z);
+    const openvdb::Coord o = leaf.origin();
+    part.box.expand(openvdb::CoordBBox(o.offsetBy(x0, y0, z0), o.offsetBy(x1, y1, z1)));
 }
 
 /// The tiles of one node (an internal node or the root): values as scanLeaf, each tile

@@ -8,6 +8,7 @@
 #include "vdb/lazy_voxel_cache.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/leaf_occupancy.h"
+#include "vdb/light_columns.h"
 #include "vdb/samplers.h"
 #include "zeta/error.h"
 #include "zeta/image_parts.h"
@@ -77,6 +78,8 @@ struct Tracer {
     /// The leaf bitmap when it could be built: primary rays' spans and shadow samples' blocks
     /// (else the intersector's spans).
     const LeafOccupancy* occupancy;
+    /// Where shadow rays leave the grid's last block, with the bitmap (else null).
+    const LightColumns* columns;
     BrickVoxels density;
     std::optional<LazyVoxelCache::Reader> cache;
     Ray primaryRay;  ///< the camera ray in index space, clipped to the bbox
@@ -84,9 +87,9 @@ struct Tracer {
     RenderStats stats;
     std::uint64_t cachedVoxels = 0;  ///< shadow rays cast to fill the cache
 
-    Tracer(const Intersector& master, const LeafOccupancy* leaves, const LeafBricks& bricks,
-           LazyVoxelCache* shadowCache)
-        : primary(master), shadow(master), occupancy(leaves), density(bricks)
+    Tracer(const Intersector& master, const LeafOccupancy* leaves, const LightColumns* lightColumns,
+           const LeafBricks& bricks, LazyVoxelCache* shadowCache)
+        : primary(master), shadow(master), occupancy(leaves), columns(lightColumns), density(bricks)
     {
         if (shadowCache) cache.emplace(*shadowCache);
     }
@@ -103,13 +106,8 @@ struct Tracer {
         return openvdb::tools::BoxSampler::trilinearInterpolation(data, uvw);
     }
 
-    /// local_util::floorVec3's int(std::floor(x)) per axis, by the cheaper floorToInt.
-    static openvdb::Coord cellOf(const Vec3d& p)
-    {
-        return openvdb::Coord(floorToInt(p[0]), floorToInt(p[1]), floorToInt(p[2]));
-    }
-
-    double sample(const Vec3d& p) { return sample(cellOf(p), p); }
+    /// local_util::floorVec3's int(std::floor(x)) per axis is trilinearCell's floorToInt.
+    double sample(const Vec3d& p) { return sample(trilinearCell(p), p); }
 
     /// @brief Call @a f(t, d) for every shadow sample of vdb_render's shadow ray from index point
     /// @a p whose density d reaches the cutoff, at distance t (voxels), until f returns false.
@@ -128,14 +126,13 @@ struct Tracer {
             // Why no spans: a lattice time lies in one of the intersector's spans exactly when
             // its point lies in a set block (to rounding of the span ends), and the bit test
             // per sample costs less than the DDA's step per block the spans would need.
-            for (double k = std::ceil(ray.t0() / ss); k * ss <= ray.t1(); ++k) {
-                const Vec3d q = ray(k * ss);
-                const openvdb::Coord ijk = cellOf(q);
-                if (!occupancy->occupied(ijk)) continue;
+            // Past its column's last block the shadow ray meets none (LightColumns).
+            const double tEnd = columns ? columns->exitTime(p) : ray.t1();
+            occupancy->forEachOccupiedLatticePoint(ray, ss, tEnd, [&](double k, const Vec3d& q, const openvdb::Coord& ijk) {
                 const double d = sample(ijk, q);
                 ++stats.shadowSamples;
-                if (d >= m.cutoff && !f(k * ss, d)) return true;
-            }
+                return d < m.cutoff || f(k * ss, d);
+            });
             return true;
         }
         shadow.setIndexRay(ray);
@@ -364,8 +361,11 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     }
     const LeafOccupancy leaves(grid.tree(), master.bbox());
     const LeafOccupancy* occupancy = leaves.valid() ? &leaves : nullptr;
+    std::optional<LightColumns> lightColumns;
+    if (occupancy) lightColumns.emplace(grid.tree(), medium.shadowRay.dir());
+    const LightColumns* columns = lightColumns && lightColumns->valid() ? &*lightColumns : nullptr;
     tbb::enumerable_thread_specific<Tracer> tracers(
-        [&] { return Tracer(master, occupancy, bricks, shadowCache.get()); });
+        [&] { return Tracer(master, occupancy, columns, bricks, shadowCache.get()); });
     total.setupSeconds = secondsSince(t0);
 
     const auto t1 = Clock::now();
@@ -380,6 +380,11 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     control.check();
     total.seconds = secondsSince(t1);
     for (const Tracer& tracer : tracers) total += tracer.stats;
+    // Side data: the leaf bitmap and light columns stand in for the span mask.
+    total.maskBytes = leaves.memoryBytes() + (columns ? columns->memoryBytes() : 0);
+    total.brickBytes = bricks.memoryBytes();
+    total.bricksFilled = bricks.filledCount();
+    total.bricksIndexed = bricks.brickCount();
     if (stats) *stats = total;
     return image;
 }

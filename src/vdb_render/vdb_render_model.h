@@ -33,7 +33,9 @@
 ///
 /// Faster than vdb_render by structure, not by other arithmetic: stencils from padded leaf
 /// bricks (LeafBricks) with BoxSampler's own interpolation, one exp per factor when the
-/// extinction is grey (the same argument in every channel), the leaf bitmap for shadow spans.
+/// extinction is grey (the same argument in every channel), the leaf bitmap for shadow spans
+/// (empty 32^3 regions passed over whole), and shadow rays that end past the last block of
+/// their column along the light (LightColumns) instead of at the bbox.
 ///
 /// Differs from vdb_render:
 /// - Samples are taken at the index-ray position itself; vdb_render maps it to world and
@@ -66,8 +68,9 @@ namespace zeta {
 /// @brief Render @a grid as vdb_render would (see the file comment for what differs).
 /// @details @a stats gets rays, raysHit, spans (primary), samples (primary density
 /// evaluations), shadowSamples, terminated (primary rays stopped by the cutoff), seconds
-/// (marching), setupSeconds (intersector and camera) and threads. The image is the same for
-/// any thread count.
+/// (marching), setupSeconds (intersector and camera), threads, and the side data: maskBytes
+/// (the leaf bitmap and light columns), brickBytes, bricksFilled and bricksIndexed. The image
+/// is the same for any thread count.
 /// @a control reports the fraction of rows done and may cancel.
 /// @throw InputError for invalid settings, non-uniform or non-linear voxels, or a camera
 /// that cannot aim at its target; RenderCancelled if @a control's token is raised.

@@ -1,13 +1,17 @@
 /// LeafOccupancy::hits against OpenVDB's VolumeRayIntersector::hits: the same spans, to
 /// rounding, for rays starting inside and outside volumes of leaves and of tiles, along the
-/// axes (one direction component +0 or -0) and diagonally, and from block faces.
+/// axes (one direction component +0 or -0) and diagonally, and from block faces; and its
+/// lattice walk, which passes over empty regions whole, against a test of every point.
 
+#include "core/convention.h"
 #include "support/test_volumes.h"
 #include "vdb/leaf_occupancy.h"
 
 #include <gtest/gtest.h>
 #include <openvdb/tools/RayIntersector.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -40,8 +44,17 @@ expectSameSpans(Intersector& intersector, const LeafOccupancy& occupancy, Ray ra
     return theirs.size();
 }
 
+/// The centre of a random leaf of @a grid: rays aimed there cross a sparse volume.
+Vec3d
+randomLeafCentre(const openvdb::FloatGrid& grid, std::mt19937_64& rng)
+{
+    std::vector<Vec3d> centres;
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) centres.push_back(leaf->origin().asVec3d() + Vec3d(4.0));
+    return centres[rng() % centres.size()];
+}
+
 void
-expectSameSpansForRandomRays(const openvdb::FloatGrid& grid, unsigned seed)
+expectSameSpansForRandomRays(const openvdb::FloatGrid& grid, unsigned seed, bool aimed = false)
 {
     Intersector intersector(grid);
     const LeafOccupancy occupancy(grid.tree(), intersector.bbox());
@@ -56,6 +69,7 @@ expectSameSpansForRandomRays(const openvdb::FloatGrid& grid, unsigned seed)
         for (int a = 0; a < 3; ++a) eye[a] = box.min()[a] + u(rng) * (box.max()[a] - box.min()[a]);
         if (n % 4 == 0) eye[n % 3] = 8.0 * std::floor(eye[n % 3] / 8.0);
         Vec3d dir(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+        if (aimed && n % 2 == 0) dir = randomLeafCentre(grid, rng) - eye;
         if (n % 5 == 0) dir[n % 3] = (n % 2) ? 0.0 : -0.0;
         if (dir.lengthSqr() == 0.0) continue;
         spans += expectSameSpans(intersector, occupancy, Ray(eye, dir.unit()));
@@ -73,6 +87,62 @@ TEST(LeafOccupancy, SpansEqualTheIntersectorsInAVolumeOfTiles)
 {
     test::initOpenVdb();
     expectSameSpansForRandomRays(*test::fogSphere(40.0f, openvdb::Vec3f(5.0f, -3.0f, 2.0f)), 2);
+}
+
+TEST(LeafOccupancy, SpansEqualTheIntersectorsAcrossEmptyRegions)
+{
+    test::initOpenVdb();
+    // Islands hundreds of voxels apart: most 32^3 regions between them hold no block.
+    expectSameSpansForRandomRays(*test::sparseIslands(7, 10, 700), 3, /*aimed=*/true);
+}
+
+/// forEachOccupiedLatticePoint's points of @a ray against every lattice point tested alone.
+void
+expectTheLatticeWalkOfEveryPoint(const LeafOccupancy& occupancy, const Ray& ray, double h, double tEnd,
+                                 std::size_t& points)
+{
+    std::vector<double> theirs, ours;
+    for (double k = std::ceil(ray.t0() / h); k * h <= std::min(ray.t1(), tEnd); ++k) {
+        if (occupancy.occupied(trilinearCell(ray(k * h)))) theirs.push_back(k);
+    }
+    occupancy.forEachOccupiedLatticePoint(ray, h, tEnd, [&](double k, const Vec3d& q, const openvdb::Coord& ijk) {
+        EXPECT_EQ(q, ray(k * h));
+        EXPECT_EQ(ijk, trilinearCell(q));
+        ours.push_back(k);
+        return true;
+    });
+    EXPECT_EQ(ours, theirs) << "eye " << ray.eye() << " dir " << ray.dir() << " h " << h;
+    points += theirs.size();
+}
+
+TEST(LeafOccupancy, TheLatticeWalkFindsEveryPointInASetBlockAcrossEmptyRegions)
+{
+    test::initOpenVdb();
+    const auto grid = test::sparseIslands(11, 14, 600);
+    Intersector intersector(*grid);
+    const LeafOccupancy occupancy(grid->tree(), intersector.bbox());
+    ASSERT_TRUE(occupancy.valid());
+    const openvdb::CoordBBox box = intersector.bbox();
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::size_t points = 0;
+    for (int n = 0; n < 2000; ++n) {
+        Vec3d eye;
+        for (int a = 0; a < 3; ++a) eye[a] = box.min()[a] + u(rng) * (box.max()[a] - box.min()[a]);
+        // Eyes on region faces, and directions along the axes (components +0 and -0).
+        if (n % 4 == 0) eye[n % 3] = 32.0 * std::floor(eye[n % 3] / 32.0);
+        Vec3d dir = n % 3 ? randomLeafCentre(*grid, rng) - eye : Vec3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+        if (n % 5 == 0) dir[n % 3] = (n % 2) ? 0.0 : -0.0;
+        if (n % 7 == 0) dir = Vec3d(n % 2 ? 1.0 : -1.0, 0.0, -0.0);
+        if (dir.lengthSqr() == 0.0) continue;
+        Ray ray(eye, dir.unit());
+        if (!ray.clip(box)) continue;
+        for (const double h : {0.5, 1.0, 3.0, 7.25}) {
+            expectTheLatticeWalkOfEveryPoint(occupancy, ray, h, ray.t1(), points);
+            expectTheLatticeWalkOfEveryPoint(occupancy, ray, h, 0.5 * ray.t1(), points);
+        }
+    }
+    EXPECT_GT(points, 10000u) << "the rays must cross the islands";
 }
 
 TEST(LeafOccupancy, AxisAlignedRaysAlongBlockFacesAgree)
