@@ -45,6 +45,22 @@ LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
             }
         }
     }
+
+    // The super regions: a bit for each region with a set block.
+    constexpr int kShift = kLog2Super - kLog2Region;
+    mSuperMin = openvdb::Coord(mMin.x() >> kShift, mMin.y() >> kShift, mMin.z() >> kShift);
+    mSuperMax = openvdb::Coord(((mMax.x() - 1) >> kShift) + 1, ((mMax.y() - 1) >> kShift) + 1, ((mMax.z() - 1) >> kShift) + 1);
+    mSuperDim = mSuperMax - mSuperMin;
+    mSuper.assign(std::uint64_t(mSuperDim.x()) * std::uint64_t(mSuperDim.y()) * std::uint64_t(mSuperDim.z()), 0);
+    for (int x = mMin.x(); x < mMax.x(); ++x) {
+        for (int y = mMin.y(); y < mMax.y(); ++y) {
+            for (int z = mMin.z(); z < mMax.z(); ++z) {
+                if (mWords[wordOf(openvdb::Coord(x << kLog2Region, y << kLog2Region, z << kLog2Region))] == 0) continue;
+                const int bit = (x & kWordMask) << (2 * kLog2WordDim) | (y & kWordMask) << kLog2WordDim | (z & kWordMask);
+                mSuper[superOf(openvdb::Coord(x >> kShift, y >> kShift, z >> kShift))] |= std::uint64_t(1) << bit;
+            }
+        }
+    }
 }
 
 template LeafOccupancy::LeafOccupancy(const openvdb::FloatTree&, const openvdb::CoordBBox&);

@@ -20,11 +20,12 @@ namespace zeta {
 /// @brief A bit per 8^3 block of an index box: set where the tree has a leaf node there or
 /// the block lies in an active tile (what OpenVDB's leaf-level VolumeHDDA counts as a hit).
 /// @details A 64-bit word holds the 4^3 blocks of an aligned 32^3 region, so a ray's
-/// neighbouring blocks share a word (and its cache line), and a zero word is an empty region.
+/// neighbouring blocks share a word (and its cache line), and a zero word is an empty region;
+/// a word of a second table holds the 4^3 regions of a 128^3 super region, a bit each.
 /// Why: a production cache fills about 1% of its box, and with a bit per block in rows the
 /// bits of a ray's blocks missed the cache at nearly every step.
 /// hits() walks the same leaf-level DDA (math::DDA<Ray, 3>) as VolumeRayIntersector inside the
-/// regions a region-level DDA finds set, and merges runs of set blocks into spans by the same
+/// regions a region-level DDA finds set, itself inside the super regions a third DDA finds set, and merges runs of set blocks into spans by the same
 /// rules, so the spans agree with the intersector's to rounding (it restarts its DDA at every
 /// internal node too). A bit test replaces the accessor probes of every level: for rays that
 /// all start inside the volume (shadow rays) that is most of the cost of a span walk.
@@ -40,7 +41,7 @@ public:
 
     bool valid() const { return !mWords.empty(); }
     /// Bytes of the bitmap.
-    std::size_t memoryBytes() const { return mWords.capacity() * sizeof(std::uint64_t); }
+    std::size_t memoryBytes() const { return (mWords.capacity() + mSuper.capacity()) * sizeof(std::uint64_t); }
 
     /// Whether the block holding index coordinate @a ijk is set; false outside the box.
     bool occupied(const openvdb::Coord& ijk) const
@@ -59,6 +60,17 @@ public:
         return w != kOutside && mWords[w] != 0;
     }
 
+    /// Whether the 128^3 region of 4^3 regions holding @a ijk has a set block; false outside.
+    bool superRegionOccupied(const openvdb::Coord& ijk) const
+    {
+        const openvdb::Coord r(ijk.x() >> kLog2Super, ijk.y() >> kLog2Super, ijk.z() >> kLog2Super);
+        if (r.x() < mSuperMin.x() || r.y() < mSuperMin.y() || r.z() < mSuperMin.z() || r.x() >= mSuperMax.x() ||
+            r.y() >= mSuperMax.y() || r.z() >= mSuperMax.z()) {
+            return false;
+        }
+        return mSuper[superOf(r)] != 0;
+    }
+
     /// @brief The spans of @a ray (already clipped to the box, its times set) through set
     /// blocks, into @a times (cleared first): VolumeRayIntersector::hits' result.
     template <typename RayT, typename ListT>
@@ -67,27 +79,35 @@ public:
         using TimeSpan = typename RayT::TimeSpan;
         times.clear();
         TimeSpan t(-1, -1);
-        openvdb::math::DDA<RayT, kLog2Region> region(ray);
+        // A run ends where an empty region or an unset block begins.
+        auto endRun = [&](double at) {
+            if (t.t0 < 0) return;
+            t.t1 = at;
+            if (t.valid()) times.push_back(t);
+            t.set(-1, -1);
+        };
+        openvdb::math::DDA<RayT, kLog2Super> super(ray);
         do {
-            if (!regionOccupied(region.voxel())) {
-                if (t.t0 >= 0) {
-                    t.t1 = region.time();  // the run ends where an empty region begins
-                    if (t.valid()) times.push_back(t);
-                    t.set(-1, -1);
-                }
+            if (!superRegionOccupied(super.voxel())) {
+                endRun(super.time());
                 continue;
             }
-            openvdb::math::DDA<RayT, kLog2Dim> dda(ray, region.time(), region.next());
+            openvdb::math::DDA<RayT, kLog2Region> region(ray, super.time(), super.next());
             do {
-                if (occupied(dda.voxel())) {
-                    if (t.t0 < 0) t.t0 = dda.time();  // the first set block of a run
-                } else if (t.t0 >= 0) {
-                    t.t1 = dda.time();  // the run ends where an unset block begins
-                    if (t.valid()) times.push_back(t);
-                    t.set(-1, -1);
+                if (!regionOccupied(region.voxel())) {
+                    endRun(region.time());
+                    continue;
                 }
-            } while (dda.step());
-        } while (region.step());
+                openvdb::math::DDA<RayT, kLog2Dim> dda(ray, region.time(), region.next());
+                do {
+                    if (!occupied(dda.voxel())) {
+                        endRun(dda.time());
+                    } else if (t.t0 < 0) {
+                        t.t0 = dda.time();  // the first set block of a run
+                    }
+                } while (dda.step());
+            } while (region.step());
+        } while (super.step());
         if (t.t0 >= 0) t.t1 = ray.t1();
         if (t.valid()) times.push_back(t);
     }
@@ -100,7 +120,7 @@ public:
     template <typename RayT, typename F>
     void forEachOccupiedLatticePoint(const RayT& ray, double h, double tEnd, F&& f) const
     {
-        const double t1 = std::min(ray.t1(), tEnd);
+        const double t1 = std::min(ray.t1(), tEnd), invH = 1.0 / h;
         for (double k = std::ceil(ray.t0() / h); k * h <= t1; ++k) {
             const openvdb::Vec3d q = ray(k * h);
             const openvdb::Coord ijk = trilinearCell(q);
@@ -109,10 +129,11 @@ public:
                 continue;
             }
             if (regionOccupied(ijk)) continue;
-            // Every point before the region's exit lies in it (a box is convex), so none of
-            // them is set; the slack keeps a point just past the exit from being passed over
+            // Every point before the empty region's exit lies in it (a box is convex), so none
+            // of them is set; the slack keeps a point just past the exit from being passed over
             // by the rounding of the exit time.
-            const double next = std::ceil((regionExit(ray, ijk) - kRegionExitSlack) / h);
+            const int log2 = superRegionOccupied(ijk) ? kLog2Region : kLog2Super;
+            const double next = std::ceil((regionExit(ray, ijk, log2) - kRegionExitSlack) * invH);
             if (next - 1.0 > k) k = next - 1.0;
         }
     }
@@ -122,6 +143,7 @@ private:
     static constexpr int kLog2WordDim = 2;   ///< a word is 4^3 blocks
     static constexpr int kWordMask = (1 << kLog2WordDim) - 1;
     static constexpr int kLog2Region = kLog2Dim + kLog2WordDim;  ///< a region (a word) is 32^3 voxels
+    static constexpr int kLog2Super = kLog2Region + kLog2WordDim;  ///< a super region (a bit a region) 128^3
     static constexpr std::uint64_t kOutside = ~std::uint64_t(0);
     /// Ray time short of a region's exit (in the ray's units, voxels for an index ray) under
     /// which a lattice point is taken to be inside: far above the rounding of the exit time,
@@ -141,14 +163,15 @@ private:
                std::uint64_t(r.z() - mMin.z());
     }
 
-    /// The time at which @a ray leaves the region holding @a ijk (infinite along no axis).
+    /// The time at which @a ray leaves the aligned cube of 2^@a log2 voxels holding @a ijk
+    /// (infinite along no axis).
     template <typename RayT>
-    static double regionExit(const RayT& ray, const openvdb::Coord& ijk)
+    static double regionExit(const RayT& ray, const openvdb::Coord& ijk, int log2)
     {
-        constexpr int D = 1 << kLog2Region;
+        const int D = 1 << log2;
         double t = std::numeric_limits<double>::infinity();
         for (int a = 0; a < 3; ++a) {
-            const int lo = (ijk[a] >> kLog2Region) << kLog2Region;
+            const int lo = (ijk[a] >> log2) << log2;
             if (ray.dir()[a] > 0.0) t = std::min(t, (lo + D - ray.eye()[a]) * ray.invDir()[a]);
             if (ray.dir()[a] < 0.0) t = std::min(t, (lo - ray.eye()[a]) * ray.invDir()[a]);
         }
@@ -163,8 +186,18 @@ private:
         mWords[wordOf(voxel)] |= std::uint64_t(1) << bit;
     }
 
+    std::uint64_t superOf(const openvdb::Coord& r) const
+    {
+        return (std::uint64_t(r.x() - mSuperMin.x()) * std::uint64_t(mSuperDim.y()) + std::uint64_t(r.y() - mSuperMin.y())) *
+                   std::uint64_t(mSuperDim.z()) +
+               std::uint64_t(r.z() - mSuperMin.z());
+    }
+
     openvdb::Coord mMin, mMax, mDim;  ///< in regions; mMax exclusive
+    openvdb::Coord mSuperMin, mSuperMax, mSuperDim;  ///< in super regions; mSuperMax exclusive
     std::vector<std::uint64_t> mWords;
+    /// A word per super region, a bit per region in it (set where the region has a set block).
+    std::vector<std::uint64_t> mSuper;
 };
 
 } // namespace zeta

@@ -1,6 +1,7 @@
 #include "vdb_render/vdb_render_model.h"
 
 #include "core/format.h"
+#include "core/hot_inline.h"
 #include "core/stopwatch.h"
 #include "render/arena.h"
 #include "render/pixel_loop.h"
@@ -74,7 +75,10 @@ constexpr float kShadowMiss = std::numeric_limits<float>::quiet_NaN();
 /// One thread's state: its own intersector copies, density bricks and shadow-cache reader,
 /// span lists reused per ray.
 struct Tracer {
-    Intersector primary, shadow;
+    /// The intersector's bbox (node granular, one past its leaves' and tiles' ends).
+    openvdb::CoordBBox box;
+    /// Copies of the intersector, where the bitmap cannot serve (else empty).
+    std::optional<Intersector> primary, shadow;
     /// The leaf bitmap when it could be built: primary rays' spans and shadow samples' blocks
     /// (else the intersector's spans).
     const LeafOccupancy* occupancy;
@@ -87,17 +91,21 @@ struct Tracer {
     RenderStats stats;
     std::uint64_t cachedVoxels = 0;  ///< shadow rays cast to fill the cache
 
-    Tracer(const Intersector& master, const LeafOccupancy* leaves, const LightColumns* lightColumns,
-           const LeafBricks& bricks, LazyVoxelCache* shadowCache)
-        : primary(master), shadow(master), occupancy(leaves), columns(lightColumns), density(bricks)
+    Tracer(const openvdb::CoordBBox& bbox, const Intersector* master, const LeafOccupancy* leaves,
+           const LightColumns* lightColumns, const LeafBricks& bricks, LazyVoxelCache* shadowCache)
+        : box(bbox), occupancy(leaves), columns(lightColumns), density(bricks)
     {
+        if (master) {
+            primary.emplace(*master);
+            shadow.emplace(*master);
+        }
         if (shadowCache) cache.emplace(*shadowCache);
     }
 
     /// Trilinear density at index point @a p, whose cell is @a ijk (floor of p): BoxSampler's
     /// arithmetic, in float, on a stencil read from the bricks, so the value is
     /// GridSampler::wsSample's bit for bit.
-    double sample(const openvdb::Coord& ijk, const Vec3d& p)
+    ZETA_HOT_INLINE double sample(const openvdb::Coord& ijk, const Vec3d& p)
     {
         const Vec3d uvw = p - ijk.asVec3d();
         float v[8];
@@ -118,7 +126,7 @@ struct Tracer {
         Ray ray = m.shadowRay;
         ray.setEye(p);
         // What the intersector's setIndexRay does.
-        if (!ray.clip(shadow.bbox())) return false;
+        if (!ray.clip(box)) return false;
         // The shadow lattice is measured from the sample, like the primary one from the eye,
         // so the first shadowStep voxels toward the light never attenuate.
         const double ss = m.shadowStep;
@@ -135,8 +143,8 @@ struct Tracer {
             });
             return true;
         }
-        shadow.setIndexRay(ray);
-        shadow.hits(shadowSpans);
+        shadow->setIndexRay(ray);
+        shadow->hits(shadowSpans);
         for (const Ray::TimeSpan& span : shadowSpans) {
             for (double t = ss * std::ceil(span.t0 / ss); t <= span.t1; t += ss) {
                 const double d = sample(ray(t));
@@ -158,11 +166,14 @@ struct Tracer {
         if (m.grey) {
             // Why no exp per sample: with equal channels vdb_render's product of exps is
             // exp(extinction * depth) to rounding, and its stop (|trans|^2 < cutoff) is a depth.
+            // Why a local sum: through the reference it went to memory at every sample.
+            double sum = 0.0;
             const bool hit = forEachShadowSample(m, p, [&](double t, double d) {
-                depth += addDepth(t, d);
-                return depth <= m.opaqueShadowDepth;
+                sum += addDepth(t, d);
+                return sum <= m.opaqueShadowDepth;
             });
-            trans = Vec3d(std::exp(m.extinction[0] * depth));
+            depth = sum;
+            trans = Vec3d(std::exp(m.extinction[0] * sum));
             return hit;
         }
         trans = Vec3d(1.0);
@@ -234,13 +245,13 @@ struct Tracer {
         // The camera ray goes to index space once; all times below are index times.
         // What the intersector's setIndexRay does (the clip), then its hits.
         primaryRay = worldRay.worldToIndex(grid);
-        if (!primaryRay.clip(primary.bbox())) return;
+        if (!primaryRay.clip(box)) return;
         ++stats.raysHit;
         if (occupancy) {
             occupancy->hits(primaryRay, primarySpans);
         } else {
-            primary.setIndexRay(primaryRay);
-            primary.hits(primarySpans);
+            primary->setIndexRay(primaryRay);
+            primary->hits(primarySpans);
         }
         stats.spans += primarySpans.size();
         Vec3d trans(1.0), lumi(0.0);
@@ -338,7 +349,10 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     // BaseCamera needs a Film for the image size; it only reads its width and height here.
     openvdb::tools::Film film(std::size_t(s.width), std::size_t(s.height));
     const std::unique_ptr<openvdb::tools::BaseCamera> camera = makeCamera(film, grid, s);
-    const Intersector master(grid);
+    // The intersector's bbox, as its constructor finds it: node granular, one voxel past.
+    openvdb::CoordBBox bbox;
+    grid.tree().root().evalActiveBoundingBox(bbox, /*visitVoxels=*/false);
+    bbox.max().offset(1);
     const Medium medium = mediumOf(s, grid);
     const LeafBricks bricks(grid.tree());
     // The shadow cache covers every lattice node a primary sample's cell can read: those of
@@ -359,13 +373,17 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
         nodes.voxelizeActiveTiles();
         shadowCache = std::make_unique<LazyVoxelCache>(nodes);
     }
-    const LeafOccupancy leaves(grid.tree(), master.bbox());
+    const LeafOccupancy leaves(grid.tree(), bbox);
     const LeafOccupancy* occupancy = leaves.valid() ? &leaves : nullptr;
     std::optional<LightColumns> lightColumns;
     if (occupancy) lightColumns.emplace(grid.tree(), medium.shadowRay.dir());
     const LightColumns* columns = lightColumns && lightColumns->valid() ? &*lightColumns : nullptr;
-    tbb::enumerable_thread_specific<Tracer> tracers(
-        [&] { return Tracer(master, occupancy, columns, bricks, shadowCache.get()); });
+    // Why only without the bitmap: the intersector copies the grid's whole topology.
+    std::optional<Intersector> master;
+    if (!occupancy) master.emplace(grid);
+    tbb::enumerable_thread_specific<Tracer> tracers([&] {
+        return Tracer(bbox, master ? &*master : nullptr, occupancy, columns, bricks, shadowCache.get());
+    });
     total.setupSeconds = secondsSince(t0);
 
     const auto t1 = Clock::now();
