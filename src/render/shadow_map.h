@@ -35,9 +35,11 @@ std::unique_ptr<ShadowMap> sweepOver(const VoxelsT& voxels, const SpanTopology& 
 /// of a lattice in the density grid's index space whose third axis points at the light.
 /// @details Node (a, b, c) sits at index point across * (a u + b v) + along * c w, with (u, v, w)
 /// an orthonormal frame of index space and w the direction toward the light. Why two spacings:
-/// along the light D is the density's integral, smooth, and its blend between nodes costs
-/// nothing measurable; across the light D has the density's own detail, and its blend there is
-/// nearly all of the map's error. Nodes are stored in
+/// across the light D has the density's own detail, along it D is the density's integral,
+/// smoother, so each is set by what its own error needs (the renderer: across at the primary
+/// step, along at the finer of the primary and shadow steps; nodes one voxel apart along the
+/// light with two density samples between them doubled the RMSE against exact shadows on
+/// smoke_lit.json at step 0.5, 4.6e-4 to 1.0e-3). Nodes are stored in
 /// blocks of 8^3 with an apron (the first nodes of the blocks after, along each axis), so a
 /// lookup reads the eight corners of its cell from one block. Only blocks near the density's
 /// span mask are stored: everywhere else no sample of the render asks.

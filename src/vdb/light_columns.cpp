@@ -55,16 +55,19 @@ LightColumns::LightColumns(const TreeT& tree, const openvdb::Vec3d& dir)
     // The plane's extent: the projection of every block's corners.
     double u0 = std::numeric_limits<double>::max(), v0 = u0, u1 = std::numeric_limits<double>::lowest(), v1 = u1;
     forEachBlockBox(tree, [&](const openvdb::Vec3d& lo, const openvdb::Vec3d& hi) {
-        for (int c = 0; c < 8; ++c) {
-            const openvdb::Vec3d p = corner(lo, hi, c);
-            u0 = std::min(u0, p.dot(mU));
-            u1 = std::max(u1, p.dot(mU));
-            v0 = std::min(v0, p.dot(mV));
-            v1 = std::max(v1, p.dot(mV));
-        }
+        const Footprint f = footprint(lo, hi);
+        u0 = std::min(u0, f.u0);
+        u1 = std::max(u1, f.u1);
+        v0 = std::min(v0, f.v0);
+        v1 = std::max(v1, f.v1);
     });
     if (u0 > u1) return;  // no block at all
-    const double nu = std::floor((u1 - u0) / kColumnSide) + 1.0, nv = std::floor((v1 - v0) / kColumnSide) + 1.0;
+    // As wide as the footprints add() enters (each widened by the slack).
+    u0 -= kExitSlack;
+    v0 -= kExitSlack;
+    u1 += kExitSlack;
+    v1 += kExitSlack;
+    const double nu = std::floor((u1 - u0) * kInvColumnSide) + 1.0, nv = std::floor((v1 - v0) * kInvColumnSide) + 1.0;
     if (nu * nv > double(kMaxColumns)) return;
     mU0 = u0;
     mV0 = v0;
@@ -74,43 +77,43 @@ LightColumns::LightColumns(const TreeT& tree, const openvdb::Vec3d& dir)
     forEachBlockBox(tree, [&](const openvdb::Vec3d& lo, const openvdb::Vec3d& hi) { add(lo, hi); });
 }
 
+LightColumns::Footprint
+LightColumns::footprint(const openvdb::Vec3d& lo, const openvdb::Vec3d& hi) const
+{
+    Footprint f{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
+                std::numeric_limits<double>::lowest()};
+    for (int c = 0; c < 8; ++c) {
+        const openvdb::Vec3d p = corner(lo, hi, c);
+        f.u0 = std::min(f.u0, p.dot(mU));
+        f.u1 = std::max(f.u1, p.dot(mU));
+        f.v0 = std::min(f.v0, p.dot(mV));
+        f.v1 = std::max(f.v1, p.dot(mV));
+        f.reach = std::max(f.reach, p.dot(mDir));
+    }
+    return f;
+}
+
 void
 LightColumns::add(const openvdb::Vec3d& lo, const openvdb::Vec3d& hi)
 {
-    double u0 = std::numeric_limits<double>::max(), v0 = u0, u1 = std::numeric_limits<double>::lowest(), v1 = u1;
-    double reach = std::numeric_limits<double>::lowest();
-    for (int c = 0; c < 8; ++c) {
-        const openvdb::Vec3d p = corner(lo, hi, c);
-        u0 = std::min(u0, p.dot(mU));
-        u1 = std::max(u1, p.dot(mU));
-        v0 = std::min(v0, p.dot(mV));
-        v1 = std::max(v1, p.dot(mV));
-        reach = std::max(reach, p.dot(mDir));
-    }
+    Footprint f = footprint(lo, hi);
     // Widened by the slack, so that a ray grazing the block's silhouette finds it in its
     // column whatever the rounding of its (u, v); the reach rounded up to float, so that the
     // table never holds less.
-    u0 -= kExitSlack;
-    v0 -= kExitSlack;
-    u1 += kExitSlack;
-    v1 += kExitSlack;
-    const float stored = std::nextafter(float(reach), std::numeric_limits<float>::max());
-    const int i0 = std::max(0, floorToInt((u0 - mU0) / kColumnSide)), i1 = std::min(mNu - 1, floorToInt((u1 - mU0) / kColumnSide));
-    const int j0 = std::max(0, floorToInt((v0 - mV0) / kColumnSide)), j1 = std::min(mNv - 1, floorToInt((v1 - mV0) / kColumnSide));
+    f.u0 -= kExitSlack;
+    f.v0 -= kExitSlack;
+    f.u1 += kExitSlack;
+    f.v1 += kExitSlack;
+    const float stored = std::nextafter(float(f.reach), std::numeric_limits<float>::max());
+    const int i0 = std::max(0, floorToInt((f.u0 - mU0) * kInvColumnSide));
+    const int i1 = std::min(mNu - 1, floorToInt((f.u1 - mU0) * kInvColumnSide));
+    const int j0 = std::max(0, floorToInt((f.v0 - mV0) * kInvColumnSide));
+    const int j1 = std::min(mNv - 1, floorToInt((f.v1 - mV0) * kInvColumnSide));
     for (int i = i0; i <= i1; ++i) {
         float* row = mReach.data() + std::size_t(i) * std::size_t(mNv);
         for (int j = j0; j <= j1; ++j) row[j] = std::max(row[j], stored);
     }
-}
-
-double
-LightColumns::exitTime(const openvdb::Vec3d& p) const
-{
-    const int i = floorToInt((p.dot(mU) - mU0) / kColumnSide), j = floorToInt((p.dot(mV) - mV0) / kColumnSide);
-    if (i < 0 || j < 0 || i >= mNu || j >= mNv) return -1.0;  // outside every block's shadow
-    const float reach = mReach[std::size_t(i) * std::size_t(mNv) + std::size_t(j)];
-    if (reach == std::numeric_limits<float>::lowest()) return -1.0;
-    return double(reach) - p.dot(mDir) + kExitSlack;
 }
 
 template LightColumns::LightColumns(const openvdb::FloatTree&, const openvdb::Vec3d&);

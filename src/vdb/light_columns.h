@@ -3,9 +3,13 @@
 /// @brief How far toward a directional light a grid's leaves and active tiles reach, per
 /// column along the light: where a shadow ray leaves the last of them.
 
+#include "core/convention.h"
+#include "core/hot_inline.h"
+
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace zeta {
@@ -21,7 +25,7 @@ namespace zeta {
 class LightColumns {
 public:
     /// Side of a column, in voxels (index units).
-    static constexpr double kColumnSide = 8.0;
+    static constexpr double kColumnSide = 8.0, kInvColumnSide = 1.0 / kColumnSide;
     /// Ray time added to every exit, and width added around every block's projection (index
     /// units): far above the rounding of a dot product of index coordinates, far below a voxel.
     static constexpr double kExitSlack = 1e-3;
@@ -39,9 +43,21 @@ public:
 
     /// @brief The time t (index units along the unit direction) past which the ray p + t·dir
     /// meets no block of the tree: negative where p's column holds none. Only for valid().
-    double exitTime(const openvdb::Vec3d& p) const;
+    ZETA_HOT_INLINE double exitTime(const openvdb::Vec3d& p) const
+    {
+        const int i = floorToInt((p.dot(mU) - mU0) * kInvColumnSide), j = floorToInt((p.dot(mV) - mV0) * kInvColumnSide);
+        if (i < 0 || j < 0 || i >= mNu || j >= mNv) return -1.0;  // outside every block's shadow
+        const float reach = mReach[std::size_t(i) * std::size_t(mNv) + std::size_t(j)];
+        if (reach == std::numeric_limits<float>::lowest()) return -1.0;
+        return double(reach) - p.dot(mDir) + kExitSlack;
+    }
 
 private:
+    /// A box's projection: its rectangle in (u, v) and its reach, the largest dir·x.
+    struct Footprint {
+        double u0, v0, u1, v1, reach;
+    };
+    Footprint footprint(const openvdb::Vec3d& lo, const openvdb::Vec3d& hi) const;
     /// Enter the index box [lo, hi] (continuous) in the columns it covers.
     void add(const openvdb::Vec3d& lo, const openvdb::Vec3d& hi);
 
