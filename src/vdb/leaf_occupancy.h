@@ -17,6 +17,19 @@
 
 namespace zeta {
 
+/// @brief The index box VolumeRayIntersector clips rays to: the active nodes' boxes of
+/// @a tree, padded to [origin, origin + dim] (what its constructor computes, without its
+/// copy of the topology). Empty for a tree with nothing active.
+template <typename TreeT>
+openvdb::CoordBBox
+intersectorBox(const TreeT& tree)
+{
+    openvdb::CoordBBox box;
+    tree.root().evalActiveBoundingBox(box, /*visitVoxels=*/false);
+    if (!box.empty()) box.max().offset(1);
+    return box;
+}
+
 /// @brief A bit per 8^3 block of an index box: set where the tree has a leaf node there or
 /// the block lies in an active tile (what OpenVDB's leaf-level VolumeHDDA counts as a hit).
 /// @details A 64-bit word holds the 4^3 blocks of an aligned 32^3 region, so a ray's

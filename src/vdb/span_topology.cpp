@@ -268,9 +268,7 @@ SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, 
     mMaskBytes = mMask->memUsage();
     mEmpty = mMask->tree().empty();
     if (!mEmpty) {
-        // The box VolumeRayIntersector would take: its nodes' boxes, padded to [origin, origin + dim].
-        mMask->tree().root().evalActiveBoundingBox(mBox, /*visitVoxels=*/false);
-        mBox.max().offset(1);
+        mBox = intersectorBox(mMask->tree());
         mOccupancy.emplace(mMask->tree(), mBox);
         if (!mOccupancy->valid()) mIntersector = std::make_unique<Intersector>(*mMask, /*dilation=*/0);
     }

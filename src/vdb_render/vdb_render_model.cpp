@@ -349,10 +349,7 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     // BaseCamera needs a Film for the image size; it only reads its width and height here.
     openvdb::tools::Film film(std::size_t(s.width), std::size_t(s.height));
     const std::unique_ptr<openvdb::tools::BaseCamera> camera = makeCamera(film, grid, s);
-    // The intersector's bbox, as its constructor finds it: node granular, one voxel past.
-    openvdb::CoordBBox bbox;
-    grid.tree().root().evalActiveBoundingBox(bbox, /*visitVoxels=*/false);
-    bbox.max().offset(1);
+    const openvdb::CoordBBox bbox = intersectorBox(grid.tree());
     const Medium medium = mediumOf(s, grid);
     const LeafBricks bricks(grid.tree());
     // The shadow cache covers every lattice node a primary sample's cell can read: those of

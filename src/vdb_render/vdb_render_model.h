@@ -34,7 +34,7 @@
 /// Faster than vdb_render by structure, not by other arithmetic: stencils from padded leaf
 /// bricks (LeafBricks) with BoxSampler's own interpolation, one exp per factor when the
 /// extinction is grey (the same argument in every channel), the leaf bitmap for shadow spans
-/// (empty 32^3 regions passed over whole), and shadow rays that end past the last block of
+/// (empty 128^3 and 32^3 regions passed over whole), and shadow rays that end past the last block of
 /// their column along the light (LightColumns) instead of at the bbox.
 ///
 /// Differs from vdb_render:
@@ -68,7 +68,8 @@ namespace zeta {
 /// @brief Render @a grid as vdb_render would (see the file comment for what differs).
 /// @details @a stats gets rays, raysHit, spans (primary), samples (primary density
 /// evaluations), shadowSamples, terminated (primary rays stopped by the cutoff), seconds
-/// (marching), setupSeconds (intersector and camera), threads, and the side data: maskBytes
+/// (marching), setupSeconds (camera, bitmap, columns, bricks; the intersector where the
+/// bitmap cannot serve), threads, and the side data: maskBytes
 /// (the leaf bitmap and light columns), brickBytes, bricksFilled and bricksIndexed. The image
 /// is the same for any thread count.
 /// @a control reports the fraction of rows done and may cancel.
