@@ -2,6 +2,7 @@
 /// @file shadow_march.h
 /// @brief Optical depth from a point toward a light, over the same spans primary rays walk.
 
+#include "core/hot_inline.h"
 #include "core/ray_box.h"
 #include "integrate/ray_march.h"
 
@@ -64,6 +65,8 @@ public:
         return (D + gaps * mBackground) * mDt + tail * tailLength;
     }
 
+    /// The density at index point @a p, as this march samples it.
+    ZETA_HOT_INLINE double density(const openvdb::Vec3d& p) { return mDensity(p); }
     /// Where in each shadow step its sample sits: the midpoint.
     static constexpr double kShadowOffset = 0.5;
 

@@ -18,7 +18,7 @@ constexpr double kBrickBytesPerLeaf = 729.0 * sizeof(float) * 1.5;
 /// A shadow cache holds a float per voxel of the mask's leaves.
 constexpr double kCacheBytesPerLeaf = 512.0 * sizeof(float) * 1.5;
 /// A shadow map holds a float per node over the mask's leaves, its blocks' aprons adding 729/512
-/// (shadow_map.h); nodes per voxel are 1 / (step^2 * min(step, shadow step)).
+/// (shadow_map.h); nodes per voxel are 1 / (step^2 * shadow step).
 constexpr double kMapBytesPerLeafVoxelNode = 1.5 * (729.0 / 512.0) * sizeof(float);
 
 std::string
@@ -53,7 +53,7 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
         b.cacheBytes = double(scene.lights.size()) * double(scene.density.grid().tree().leafCount()) * kCacheBytesPerLeaf;
     }
     if (lights && s.shadows == ShadowMode::Map) {
-        const double nodesPerVoxel = 1.0 / (s.stepVoxels * s.stepVoxels * std::min(s.stepVoxels, s.shadowStepVoxels));
+        const double nodesPerVoxel = 1.0 / (s.stepVoxels * s.stepVoxels * s.shadowStepVoxels);
         b.mapBytes = double(scene.lights.size()) * double(scene.density.grid().tree().leafCount()) * 512.0 *
                      nodesPerVoxel * kMapBytesPerLeafVoxelNode;
     }

@@ -283,14 +283,12 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
             c.shadowCaches.push_back(r.caches.back().get());
             c.shadowMaps.push_back(nullptr);
         } else {
-            // The map's nodes as far apart as the primary samples that read it (across the
-            // light) and at the finer of the two steps along it: its error then falls with the
-            // step like the march's own. Why not the shadow step along: at 1 voxel its own
-            // quadrature error raised the map's RMSE against exact shadows on smoke_lit.json
-            // from 7.7e-4 to 1.1e-3.
+            // The map's nodes as far apart as the primary samples that read it across the
+            // light, and a shadow step apart along it: a lookup is then the shadow march's
+            // midpoint rule at its own step, with only the blend across the light added.
             control.check();
             const double perWorld = l.toLightIndex.length();
-            const double across = c.dt * perWorld, along = std::min(c.dt, c.shadowDt) * perWorld;
+            const double across = c.dt * perWorld, along = c.shadowDt * perWorld;
             r.maps.push_back(s.dense ? sweepShadowMap(*r.denseDensity, *r.topology, l.toLightIndex, across, along)
                                      : sweepShadowMap(*r.densityBricks, *r.topology, l.toLightIndex, across, along));
             c.shadowCaches.push_back(nullptr);

@@ -35,13 +35,11 @@ std::unique_ptr<ShadowMap> sweepOver(const VoxelsT& voxels, const SpanTopology& 
 /// of a lattice in the density grid's index space whose third axis points at the light.
 /// @details Node (a, b, c) sits at index point across * (a u + b v) + along * c w, with (u, v, w)
 /// an orthonormal frame of index space and w the direction toward the light. Why two spacings:
-/// across the light D has the density's own detail, along it D is the density's integral,
-/// smoother, so each is set by what its own error needs (the renderer: across at the primary
-/// step, along at the finer of the primary and shadow steps; nodes one voxel apart along the
-/// light with two density samples between them doubled the RMSE against exact shadows on
-/// smoke_lit.json at step 0.5, 4.6e-4 to 1.0e-3). Nodes are stored in
-/// blocks of 8^3 with an apron (the first nodes of the blocks after, along each axis), so a
-/// lookup reads the eight corners of its cell from one block. Only blocks near the density's
+/// across the light D has the density's own detail, along it D is the density's integral, which
+/// a lookup finishes with a density sample of its own (depth()), so each is set by what its own
+/// error needs (the renderer: across at the primary step, along at the shadow step). Nodes are
+/// stored in blocks of 8^3 with an apron (the first nodes of the blocks after, along each axis),
+/// so a lookup reads the corners of its cell from one block. Only blocks near the density's
 /// span mask are stored: everywhere else no sample of the render asks.
 class ShadowMap {
 public:
@@ -66,13 +64,21 @@ public:
         return (mU * q[0] + mV * q[1]) * mAcross + mW * (q[2] * mAlong);
     }
 
-    /// @brief D at index point @a p, blended from the eight nodes of its cell; false (and @a D
-    /// untouched) where the map stores no block for that cell.
-    ZETA_HOT_INLINE bool depth(const openvdb::Vec3d& p, double& D) const
+    /// @brief D at index point @a p: from @a p to the next plane of nodes toward the light by
+    /// one midpoint sample of @a density (index point -> density), and beyond it the four nodes
+    /// of the plane's cell there, blended; false (and @a D untouched) where the map stores no
+    /// block for the cell of @a p.
+    /// @details So D is the midpoint rule at the along spacing, as the sweep's lines have it,
+    /// with its first step the stretch to the plane. Why not blend the eight nodes of the cell:
+    /// along the light that interpolates D linearly, an error of (spacing^2 / 8) |d density/ds|
+    /// that with nodes a voxel apart doubled the map's RMSE against exact shadows; the one
+    /// sample leaves only the blend across the light.
+    template <typename DensityT>
+    ZETA_HOT_INLINE bool depth(const openvdb::Vec3d& p, DensityT&& density, double& D) const
     {
         const openvdb::Vec3d q = latticeOf(p);
         int n[3];
-        openvdb::Vec3d f;
+        double f[3];
         for (int a = 0; a < 3; ++a) {
             // Why compare before converting: a point far outside the table must not reach an
             // int conversion that overflows.
@@ -83,17 +89,12 @@ public:
         }
         const std::int32_t slot = blockSlot(n[0] >> 3, n[1] >> 3, n[2] >> 3);
         if (slot < 0) return false;
-        const float* c = mValues.get() + std::size_t(slot) * kBlockValues + offset(n[0] & 7, n[1] & 7, n[2] & 7);
-        // The corners as trilinearBlend orders them: v[da + 2 db + 4 dc].
-        const float v[8] = {c[0],
-                            c[kStrideA],
-                            c[kStrideB],
-                            c[kStrideA + kStrideB],
-                            c[1],
-                            c[kStrideA + 1],
-                            c[kStrideB + 1],
-                            c[kStrideA + kStrideB + 1]};
-        D = trilinearBlend(v, f);
+        // The plane above is node (n_c & 7) + 1 of the same block (the apron holds the last).
+        const float* c = mValues.get() + std::size_t(slot) * kBlockValues + offset(n[0] & 7, n[1] & 7, (n[2] & 7) + 1);
+        const double b0 = c[0] + f[1] * (double(c[kStrideB]) - c[0]);
+        const double b1 = c[kStrideA] + f[1] * (double(c[kStrideA + kStrideB]) - c[kStrideA]);
+        const double toPlane = 1.0 - f[2];  // in spacings
+        D = b0 + f[0] * (b1 - b0) + toPlane * mWorldAlong * density(p + mW * (0.5 * toPlane * mAlong));
         return true;
     }
 
@@ -191,7 +192,9 @@ public:
             for (int a = 0; a < 3; ++a) q[a] = std::clamp(q[a], mInside.min()[a], mInside.max()[a]);
         }
         double D;
-        if (!mMap->depth(q, D)) return mMarcher.depth(p, mToLight, std::numeric_limits<double>::infinity(), mSamples);
+        if (!mMap->depth(q, [this](const openvdb::Vec3d& x) { return mMarcher.density(x); }, D)) {
+            return mMarcher.depth(p, mToLight, std::numeric_limits<double>::infinity(), mSamples);
+        }
         return D > mStopDepth ? std::numeric_limits<double>::infinity() : D;
     }
 

@@ -77,9 +77,9 @@ TEST(RenderBudget, TheEstimateNamesEachPartAgainstAGivenMemory)
     }
 }
 
-/// The shadow map's memory grows as 1/step^3: one far too fine for the machine is refused before
+/// The shadow map's memory grows as 1/(step^2 shadow step): one far too fine for the machine is refused before
 /// any allocation, naming the map and what would fit; the default step's estimate is near the
-/// map's size (--stats: 119 MiB for smoke1, 3117 leaves).
+/// map's size (--stats: 59 MiB for smoke1 at step 0.5 and shadow step 1, 3117 leaves).
 TEST(RenderBudget, AShadowMapOverTheMachinesMemoryIsRefusedWithACoarserStep)
 {
     initOpenVdb();
@@ -92,8 +92,9 @@ TEST(RenderBudget, AShadowMapOverTheMachinesMemoryIsRefusedWithACoarserStep)
     s.shadows = ShadowMode::Map;
     const RenderBudget fine = estimateBudget(scene, s, 0);
     const double leaves = double(scene.density.grid().tree().leafCount());
-    EXPECT_NEAR(fine.mapBytes / leaves, 512.0 * 8.0 * 1.5 * 729.0 / 512.0 * 4.0, 1.0);
+    EXPECT_NEAR(fine.mapBytes / leaves, 512.0 * 4.0 * 1.5 * 729.0 / 512.0 * 4.0, 1.0);  // 4 nodes a voxel
     s.stepVoxels = 0.01;
+    s.shadowStepVoxels = 0.01;
     const RenderBudget tiny = estimateBudget(scene, s, 0);
     try {
         checkBudget(tiny, s, std::uint64_t(1) << 34);

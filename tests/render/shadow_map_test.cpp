@@ -21,6 +21,8 @@ using openvdb::Vec3d;
 /// The reference: the exact shadow march over every sample of the tree at a step far finer
 /// than any map's spacing, with the render's trilinear sampler.
 using ReferenceMarcher = ShadowMarcher<TrilinearSampler<TreeVoxels>, DenseSpans>;
+/// The density as the render samples it, for the map's first stretch toward the light.
+using Density = TrilinearSampler<TreeVoxels>;
 /// A step (voxels) whose midpoint rule is far within the maps' errors (theirs at spacing 1/2 are
 /// near 3e-2 on the plume; this one's, second order too, 1/100 of that).
 constexpr double kReferenceStep = 0.05;
@@ -54,14 +56,15 @@ pointsIn(const openvdb::FloatGrid& grid, int count)
 
 /// The root-mean-square difference of the map's D from the reference's at @a points.
 double
-rmsAgainstReference(const ShadowMap& map, ReferenceMarcher& reference, const Vec3d& toLight,
-                    const std::vector<Vec3d>& points)
+rmsAgainstReference(const ShadowMap& map, const openvdb::FloatGrid& grid, ReferenceMarcher& reference,
+                    const Vec3d& toLight, const std::vector<Vec3d>& points)
 {
+    Density density{TreeVoxels(grid.tree())};
     double sum = 0.0;
     std::uint64_t samples = 0;
     for (const Vec3d& p : points) {
         double D = 0.0;
-        EXPECT_TRUE(map.depth(p, D)) << p;
+        EXPECT_TRUE(map.depth(p, density, D)) << p;
         const double exact = reference.depth(p, toLight, std::numeric_limits<double>::infinity(), samples);
         sum += (D - exact) * (D - exact);
     }
@@ -81,15 +84,16 @@ TEST(ShadowMap, HoldsTheDepthThroughAHomogeneousBoxAtAnObliqueLight)
     std::uint64_t samples = 0;
     const double exact = reference.depth(centre, toLight, std::numeric_limits<double>::infinity(), samples);
     const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
+    Density density{TreeVoxels(box->tree())};
     double D = 0.0;
-    ASSERT_TRUE(map->depth(centre, D));
+    ASSERT_TRUE(map->depth(centre, density, D));
     EXPECT_NEAR(D, exact, 2e-3);
     // Near the faces the lines graze the box's edges, where D has a kink across the light: the
     // blend's error there halves at least with the spacing.
     const std::vector<Vec3d> points = pointsIn(*box, 400);
-    const double coarse = rmsAgainstReference(*map, reference, toLight, points);
-    const double fine = rmsAgainstReference(*sweepShadowMap(box->tree(), topology, toLight, 0.25, 0.25), reference,
-                                            toLight, points);
+    const double coarse = rmsAgainstReference(*map, *box, reference, toLight, points);
+    const double fine = rmsAgainstReference(*sweepShadowMap(box->tree(), topology, toLight, 0.25, 0.25), *box,
+                                            reference, toLight, points);
     EXPECT_LT(coarse, 0.03);
     EXPECT_LT(fine, coarse / 2.0) << coarse << " " << fine;
 }
@@ -107,11 +111,68 @@ TEST(ShadowMap, ConvergesOnTheSmokePlumeAsTheSpacingFalls)
     std::vector<double> rms;
     for (const double spacing : {2.0, 1.0, 0.5}) {
         const auto map = sweepShadowMap(grid.tree(), topology, toLight, spacing, spacing);
-        rms.push_back(rmsAgainstReference(*map, reference, toLight, points));
+        rms.push_back(rmsAgainstReference(*map, grid, reference, toLight, points));
     }
     // Second order where the density is smooth; at least first order across its edges.
     EXPECT_LT(rms[1], rms[0] / 2.0) << rms[0] << " " << rms[1];
     EXPECT_LT(rms[2], rms[1] / 2.0) << rms[1] << " " << rms[2];
+}
+
+/// At a node the first stretch is a whole spacing, so the map's D there is the midpoint march
+/// from the node at the along spacing (its samples are the sweep's), whatever the spacings.
+TEST(ShadowMap, AtItsNodesIsTheMidpointMarchAtTheAlongSpacing)
+{
+    test::initOpenVdb();
+    const DensityVolume smoke =
+        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
+    const openvdb::FloatGrid& grid = smoke.grid();
+    const SpanTopology topology(grid, SamplerKind::Trilinear);
+    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(-1.0, 1.0, 1.0).unit());
+    const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
+    auto march = referenceMarcher(grid, map->worldSpacing());
+    Density density{TreeVoxels(grid.tree())};
+    double largest = 0.0;
+    for (const Vec3d& p : pointsIn(grid, 500)) {
+        const Vec3d q = map->latticeOf(p);
+        const Vec3d node = map->indexOf(Vec3d(std::round(q[0]), std::round(q[1]), std::round(q[2])));
+        double D = 0.0;
+        ASSERT_TRUE(map->depth(node, density, D)) << node;
+        std::uint64_t samples = 0;
+        const double exact = march.depth(node, toLight, std::numeric_limits<double>::infinity(), samples);
+        // The nodes are floats: their rounding, and the node's own rounding to either plane.
+        EXPECT_NEAR(D, exact, 1e-5 * exact + 1e-6) << node;
+        largest = std::max(largest, exact);
+    }
+    EXPECT_GT(largest, 1.0);  // the nodes are in the smoke, not only around it
+}
+
+/// Along the light the map keeps only its quadrature's error. With the light along an index axis
+/// the nodes fall on the voxels' planes: across the light D is bilinear between them, so the
+/// blend is exact, and along it the density is linear in each step, so the midpoint rule is too:
+/// all that is left is the floats' rounding. (Blending D linearly between the planes, as eight
+/// corners did, erred 5.4e-3 here, more than the march from the point at the same step, 3.4e-3.)
+TEST(ShadowMap, AlongAnIndexAxisItIsExactWhereTheMarchAtItsStepIsNot)
+{
+    test::initOpenVdb();
+    const DensityVolume smoke =
+        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
+    const openvdb::FloatGrid& grid = smoke.grid();
+    const SpanTopology topology(grid, SamplerKind::Trilinear);
+    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(0.0, 0.0, 1.0));
+    auto reference = referenceMarcher(grid, kReferenceStep * smoke.minVoxelSize());
+    const std::vector<Vec3d> points = pointsIn(grid, 1000);
+    const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
+    const double mapped = rmsAgainstReference(*map, grid, reference, toLight, points);
+    auto march = referenceMarcher(grid, map->worldSpacing());
+    double sum = 0.0;
+    std::uint64_t samples = 0;
+    for (const Vec3d& p : points) {
+        const double d = march.depth(p, toLight, std::numeric_limits<double>::infinity(), samples) -
+                         reference.depth(p, toLight, std::numeric_limits<double>::infinity(), samples);
+        sum += d * d;
+    }
+    const double marched = std::sqrt(sum / double(points.size()));
+    EXPECT_LT(mapped, 0.01 * marched) << mapped << " " << marched;
 }
 
 TEST(ShadowMap, IsTheSameForAnyThreadCount)
@@ -123,10 +184,11 @@ TEST(ShadowMap, IsTheSameForAnyThreadCount)
     const auto one = runInArena(1, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
     const auto two = runInArena(2, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
     ASSERT_EQ(one->blockCount(), two->blockCount());
+    Density density{TreeVoxels(grid->tree())};
     for (const Vec3d& p : pointsIn(*grid, 5000)) {
         double a = 0.0, b = 0.0;
-        ASSERT_TRUE(one->depth(p, a)) << p;
-        ASSERT_TRUE(two->depth(p, b)) << p;
+        ASSERT_TRUE(one->depth(p, density, a)) << p;
+        ASSERT_TRUE(two->depth(p, density, b)) << p;
         EXPECT_EQ(a, b) << p;
     }
 }
@@ -140,8 +202,9 @@ TEST(ShadowMap, PointsItDoesNotCoverMarchExactly)
     const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
     // Far below the box, in the light's path through it: no block there, so the march runs.
     const Vec3d below(3.5, 3.5, -40.0);
+    Density density{TreeVoxels(box->tree())};
     double D = 0.0;
-    EXPECT_FALSE(map->depth(below, D));
+    EXPECT_FALSE(map->depth(below, density, D));
     const openvdb::BBoxd support(Vec3d(-1.0), Vec3d(8.0));
     MappedShadowDepth<ReferenceMarcher> mapped(*map, referenceMarcher(*box, 0.5), toLight, support,
                                                SamplerKind::Trilinear, std::numeric_limits<double>::infinity());
@@ -167,8 +230,9 @@ TEST(ShadowMap, AnEmptyMaskStoresNothingAndAnswersNowhere)
     const SpanTopology topology(*empty, SamplerKind::Trilinear);
     const auto map = sweepShadowMap(empty->tree(), topology, Vec3d(0.0, 1.0, 0.0), 0.5, 0.5);
     EXPECT_EQ(map->blockCount(), 0u);
+    Density density{TreeVoxels(empty->tree())};
     double D = 0.0;
-    EXPECT_FALSE(map->depth(Vec3d(0.0), D));
+    EXPECT_FALSE(map->depth(Vec3d(0.0), density, D));
 }
 
 TEST(ShadowMap, AVolumeTooFarFromTheOriginForItsLatticeIsRefused)
