@@ -2,6 +2,7 @@
 
 #include "core/parallel_for.h"
 #include "render/render_budget.h"
+#include "vdb/active_blocks.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/leaf_occupancy.h"
@@ -84,12 +85,7 @@ maskBoxes(const openvdb::MaskTree& mask)
         return openvdb::BBoxd(b.min().asVec3d() - openvdb::Vec3d(kSampleReach),
                               b.max().asVec3d() + openvdb::Vec3d(1.0 + kSampleReach));
     };
-    for (auto leaf = mask.cbeginLeaf(); leaf; ++leaf) boxes.push_back(widened(leaf->getNodeBoundingBox()));
-    auto tile = mask.cbeginValueOn();
-    tile.setMaxDepth(tile.getLeafDepth() - 1);  // tiles only: the leaves' voxels are above
-    for (; tile; ++tile) {
-        if (tile.isTileValue()) boxes.push_back(widened(tile.getBoundingBox()));
-    }
+    forEachActiveBlock(mask, [&](const openvdb::CoordBBox& b) { boxes.push_back(widened(b)); });
     return boxes;
 }
 

@@ -1,5 +1,7 @@
 #include "vdb/leaf_occupancy.h"
 
+#include "vdb/active_blocks.h"
+
 #include <algorithm>
 
 namespace zeta {
@@ -19,32 +21,20 @@ LeafOccupancy::LeafOccupancy(const TreeT& tree, const openvdb::CoordBBox& box)
     if (words > kMaxBlocks >> (3 * kLog2WordDim)) return;
     mWords.assign(words, 0);
 
-    auto inside = [&](const openvdb::Coord& b) {
-        return b.x() >= lo.x() && b.y() >= lo.y() && b.z() >= lo.z() && b.x() <= hi.x() && b.y() <= hi.y() &&
-               b.z() <= hi.z();
-    };
-    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
-        const openvdb::Coord o = leaf->origin();
-        const openvdb::Coord b(o.x() >> kLog2Dim, o.y() >> kLog2Dim, o.z() >> kLog2Dim);
-        if (inside(b)) set(b);
-    }
-    // Tiles only: the iterator stops above the leaves, which are set above.
-    auto it = tree.cbeginValueOn();
-    it.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 1);
-    for (; it; ++it) {
-        openvdb::CoordBBox tile;
-        it.getBoundingBox(tile);
-        // The tile's blocks inside the box.
-        const openvdb::Coord a(std::max(tile.min().x() >> kLog2Dim, lo.x()), std::max(tile.min().y() >> kLog2Dim, lo.y()),
-                               std::max(tile.min().z() >> kLog2Dim, lo.z()));
-        const openvdb::Coord b(std::min(tile.max().x() >> kLog2Dim, hi.x()), std::min(tile.max().y() >> kLog2Dim, hi.y()),
-                               std::min(tile.max().z() >> kLog2Dim, hi.z()));
+    // Every block a leaf or an active tile covers, inside the box.
+    forEachActiveBlock(tree, [&](const openvdb::CoordBBox& block) {
+        const openvdb::Coord a(std::max(block.min().x() >> kLog2Dim, lo.x()),
+                               std::max(block.min().y() >> kLog2Dim, lo.y()),
+                               std::max(block.min().z() >> kLog2Dim, lo.z()));
+        const openvdb::Coord b(std::min(block.max().x() >> kLog2Dim, hi.x()),
+                               std::min(block.max().y() >> kLog2Dim, hi.y()),
+                               std::min(block.max().z() >> kLog2Dim, hi.z()));
         for (int x = a.x(); x <= b.x(); ++x) {
             for (int y = a.y(); y <= b.y(); ++y) {
                 for (int z = a.z(); z <= b.z(); ++z) set(openvdb::Coord(x, y, z));
             }
         }
-    }
+    });
 
     // The super regions: a bit for each region with a set block.
     constexpr int kShift = kLog2Super - kLog2Region;

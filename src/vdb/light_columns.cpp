@@ -1,6 +1,7 @@
 #include "vdb/light_columns.h"
 
 #include "core/convention.h"
+#include "vdb/active_blocks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,18 +33,9 @@ template <typename TreeT, typename F>
 void
 forEachBlockBox(const TreeT& tree, F&& f)
 {
-    constexpr double D = double(TreeT::LeafNodeType::DIM);
-    for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
-        const openvdb::Vec3d o = leaf->origin().asVec3d();
-        f(o, o + openvdb::Vec3d(D));
-    }
-    auto it = tree.cbeginValueOn();
-    it.setMaxDepth(TreeT::ValueOnCIter::LEAF_DEPTH - 1);  // tiles only: the leaves are above
-    for (; it; ++it) {
-        openvdb::CoordBBox tile;
-        it.getBoundingBox(tile);
-        f(tile.min().asVec3d(), tile.max().asVec3d() + openvdb::Vec3d(1.0));
-    }
+    forEachActiveBlock(tree, [&](const openvdb::CoordBBox& b) {
+        f(b.min().asVec3d(), b.max().asVec3d() + openvdb::Vec3d(1.0));
+    });
 }
 
 } // namespace

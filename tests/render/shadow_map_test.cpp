@@ -37,6 +37,26 @@ referenceMarcher(const openvdb::FloatGrid& grid, double step = kReferenceStep)
                             std::numeric_limits<double>::infinity());
 }
 
+/// smoke1's plume as the renders sample it (trilinear), with its span topology.
+struct Plume {
+    Plume() : smoke(load()), grid(smoke.grid()), topology(grid, SamplerKind::Trilinear) {}
+    /// The index image of the unit world direction @a world toward a light.
+    Vec3d toLight(const Vec3d& world) const { return grid.transform().baseMap()->applyInverseJacobian(world.unit()); }
+    /// The reference march over the plume.
+    ReferenceMarcher reference() const { return referenceMarcher(grid, kReferenceStep * smoke.minVoxelSize()); }
+
+    DensityVolume smoke;
+    const openvdb::FloatGrid& grid;
+    SpanTopology topology;
+
+private:
+    static DensityVolume load()
+    {
+        test::initOpenVdb();
+        return DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
+    }
+};
+
 /// Points spread over the leaves of @a grid (where samples ask the map), from a fixed seed.
 std::vector<Vec3d>
 pointsIn(const openvdb::FloatGrid& grid, int count)
@@ -100,13 +120,11 @@ TEST(ShadowMap, HoldsTheDepthThroughAHomogeneousBoxAtAnObliqueLight)
 
 TEST(ShadowMap, ConvergesOnTheSmokePlumeAsTheSpacingFalls)
 {
-    test::initOpenVdb();
-    const DensityVolume smoke =
-        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
-    const openvdb::FloatGrid& grid = smoke.grid();
-    const SpanTopology topology(grid, SamplerKind::Trilinear);
-    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(-1.0, 1.0, 1.0).unit());
-    auto reference = referenceMarcher(grid, kReferenceStep * smoke.minVoxelSize());
+    const Plume plume;
+    const openvdb::FloatGrid& grid = plume.grid;
+    const SpanTopology& topology = plume.topology;
+    const Vec3d toLight = plume.toLight(Vec3d(-1.0, 1.0, 1.0));
+    auto reference = plume.reference();
     const std::vector<Vec3d> points = pointsIn(grid, 1000);
     std::vector<double> rms;
     for (const double spacing : {2.0, 1.0, 0.5}) {
@@ -122,12 +140,10 @@ TEST(ShadowMap, ConvergesOnTheSmokePlumeAsTheSpacingFalls)
 /// from the node at the along spacing (its samples are the sweep's), whatever the spacings.
 TEST(ShadowMap, AtItsNodesIsTheMidpointMarchAtTheAlongSpacing)
 {
-    test::initOpenVdb();
-    const DensityVolume smoke =
-        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
-    const openvdb::FloatGrid& grid = smoke.grid();
-    const SpanTopology topology(grid, SamplerKind::Trilinear);
-    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(-1.0, 1.0, 1.0).unit());
+    const Plume plume;
+    const openvdb::FloatGrid& grid = plume.grid;
+    const SpanTopology& topology = plume.topology;
+    const Vec3d toLight = plume.toLight(Vec3d(-1.0, 1.0, 1.0));
     const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
     auto march = referenceMarcher(grid, map->worldSpacing());
     Density density{TreeVoxels(grid.tree())};
@@ -153,13 +169,11 @@ TEST(ShadowMap, AtItsNodesIsTheMidpointMarchAtTheAlongSpacing)
 /// corners did, erred 5.4e-3 here, more than the march from the point at the same step, 3.4e-3.)
 TEST(ShadowMap, AlongAnIndexAxisItIsExactWhereTheMarchAtItsStepIsNot)
 {
-    test::initOpenVdb();
-    const DensityVolume smoke =
-        DensityVolume::load(std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", BadVoxelPolicy::Refuse, false);
-    const openvdb::FloatGrid& grid = smoke.grid();
-    const SpanTopology topology(grid, SamplerKind::Trilinear);
-    const Vec3d toLight = grid.transform().baseMap()->applyInverseJacobian(Vec3d(0.0, 0.0, 1.0));
-    auto reference = referenceMarcher(grid, kReferenceStep * smoke.minVoxelSize());
+    const Plume plume;
+    const openvdb::FloatGrid& grid = plume.grid;
+    const SpanTopology& topology = plume.topology;
+    const Vec3d toLight = plume.toLight(Vec3d(0.0, 0.0, 1.0));
+    auto reference = plume.reference();
     const std::vector<Vec3d> points = pointsIn(grid, 1000);
     const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
     const double mapped = rmsAgainstReference(*map, grid, reference, toLight, points);
