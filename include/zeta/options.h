@@ -35,7 +35,7 @@ enum class ZetaMode { Table, Exact };
 enum class ShadowMode {
     Exact,  ///< march a shadow ray through the spans for every sample and light
     Cache,  ///< directional lights: look it up in a grid filled once per render (point lights march)
-    Map,    ///< directional lights: look it up in a light-aligned map swept before the render (point lights march)
+    Map,    ///< directional lights: look it up in a light-aligned map, each column swept the first time a sample reads it (point lights march)
 };
 
 /// Which optical model renders a job.
@@ -98,7 +98,7 @@ struct Choices<ShadowMode> {
     static constexpr std::array<Choice<ShadowMode>, 3> entries{{
         {ShadowMode::Exact, "exact", "a shadow ray per sample and light"},
         {ShadowMode::Cache, "cache", "directional lights: per-voxel shadow depths blended at the sample"},
-        {ShadowMode::Map, "map", "directional lights: shadow depths swept along the light at the step, blended at the sample"},
+        {ShadowMode::Map, "map", "directional lights: shadow depths swept along the light, blended at the sample"},
     }};
 };
 

@@ -289,8 +289,7 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
             control.check();
             const double perWorld = l.toLightIndex.length();
             const double across = c.dt * perWorld, along = c.shadowDt * perWorld;
-            r.maps.push_back(s.dense ? sweepShadowMap(*r.denseDensity, *r.topology, l.toLightIndex, across, along)
-                                     : sweepShadowMap(*r.densityBricks, *r.topology, l.toLightIndex, across, along));
+            r.maps.push_back(makeShadowMap(*r.topology, l.toLightIndex, across, along));
             c.shadowCaches.push_back(nullptr);
             c.shadowMaps.push_back(r.maps.back().get());
         }

@@ -3,9 +3,6 @@
 #include "core/parallel_for.h"
 #include "render/render_budget.h"
 #include "vdb/active_blocks.h"
-#include "vdb/dense_grid.h"
-#include "vdb/leaf_bricks.h"
-#include "vdb/leaf_occupancy.h"
 #include "zeta/error.h"
 
 #include <tbb/blocked_range.h>
@@ -22,14 +19,6 @@
 namespace zeta {
 
 namespace {
-
-/// The voxels of the density tree itself, for a sweep with no bricks or dense copy at hand.
-struct TreeSweepVoxels {
-    explicit TreeSweepVoxels(const openvdb::FloatTree& tree) : acc(tree) {}
-    float value(const openvdb::Coord& ijk) { return acc.getValue(ijk); }
-    void stencil(const openvdb::Coord& c, float v[8]) { cornerValues(*this, c, v); }
-    openvdb::tree::ValueAccessor<const openvdb::FloatTree> acc;
-};
 
 /// floor(n / d) for d > 0, negative n included.
 int
@@ -89,33 +78,6 @@ maskBoxes(const openvdb::MaskTree& mask)
     return boxes;
 }
 
-/// Down one line of nodes (a, b) of a column of blocks, from the light's side: D at each node
-/// by the midpoint rule, one density sample halfway to the node before. Midpoints in blocks
-/// not stored hold no density (the blocks stored cover every box of the mask), so across a
-/// gap D carries over unchanged. Why the midpoint rule, as the shadow march has: on a face of
-/// nearest voxels that falls on a node, the trapezoid rule would count half of the step.
-template <typename SamplerT>
-void
-sweepLine(const ShadowMap& map, SamplerT& density, const LeafOccupancy* occupancy, int a, int b,
-          const std::vector<std::pair<int, float*>>& column, int ia, int ib)
-{
-    constexpr int N = ShadowMap::kBlockNodes, S = ShadowMap::kBlockSide;
-    const double h = map.worldSpacing();
-    double D = 0.0;
-    for (const auto& [block, values] : column) {
-        float* line = values + (ia * S + ib) * S;
-        line[N] = float(D);
-        for (int ic = N - 1; ic >= 0; --ic) {
-            const openvdb::Vec3d p = map.indexOf(openvdb::Vec3d(a, b, block * N + ic + 0.5));
-            // The voxel whose block decides: the sampler's cell corner (trilinear: the mask's
-            // apron holds every cell that touches a value) or its nearest voxel.
-            const openvdb::Coord decides = SamplerT::kind == SamplerKind::Trilinear ? trilinearCell(p) : nearestVoxel(p);
-            if (!occupancy || occupancy->occupied(decides)) D += h * density(p);
-            line[ic] = float(D);
-        }
-    }
-}
-
 } // namespace
 
 void
@@ -149,18 +111,14 @@ ShadowMap::ShadowMap(const openvdb::Vec3d& toLightIndex, double across, double a
     mV = mW.cross(mU);
 }
 
-namespace detail {
-
-/// sweepShadowMap over any voxel source: @a voxels is copied into each task (one accessor or
-/// brick cursor per thread); every source gives the same samples, so the same map.
-template <typename VoxelsT>
 std::unique_ptr<ShadowMap>
-sweepOver(const VoxelsT& voxels, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex, double across,
-          double along)
+makeShadowMap(const SpanTopology& topology, const openvdb::Vec3d& toLightIndex, double across, double along)
 {
     auto map = std::make_unique<ShadowMap>(toLightIndex, across, along);
     ShadowMap& m = *map;
     constexpr int N = ShadowMap::kBlockNodes;
+    m.mOccupancy = topology.occupancy();
+    m.mSampler = topology.sampler();
 
     // The blocks each box of the mask reaches, and the table's box around them all.
     const std::vector<openvdb::BBoxd> boxes = maskBoxes(topology.mask().tree());
@@ -215,57 +173,20 @@ sweepOver(const VoxelsT& voxels, const SpanTopology& topology, const openvdb::Ve
         m.mNodeEnd[a] = double(hi[a] + 1) * N;
     }
 
-    // Sweep every column of blocks: its lines from the light's side down, the blocks of the
-    // column from the highest along w.
-    const int columns = m.mBlockDim[0] * m.mBlockDim[1];
-    const LeafOccupancy* occupancy = topology.occupancy();
-    parallelFor(tbb::blocked_range<int>(0, columns), [&](const tbb::blocked_range<int>& r) {
-        std::vector<std::pair<int, float*>> column;
-        TrilinearSampler<VoxelsT> trilinear(voxels);
-        NearestSampler<VoxelsT> nearest(voxels);
-        for (int col = r.begin(); col < r.end(); ++col) {
-            const int a = lo[0] + col / m.mBlockDim[1], b = lo[1] + col % m.mBlockDim[1];
-            column.clear();
-            for (int c = hi[2]; c >= lo[2]; --c) {
-                const std::int32_t slot = m.mSlots[m.tableIndex(a, b, c)];
-                if (slot >= 0) column.emplace_back(c, m.mValues.get() + std::size_t(slot) * ShadowMap::kBlockValues);
-            }
-            if (column.empty()) continue;
-            for (int ia = 0; ia < ShadowMap::kBlockSide; ++ia) {
-                for (int ib = 0; ib < ShadowMap::kBlockSide; ++ib) {
-                    if (topology.sampler() == SamplerKind::Trilinear) {
-                        sweepLine(m, trilinear, occupancy, a * N + ia, b * N + ib, column, ia, ib);
-                    } else {
-                        sweepLine(m, nearest, occupancy, a * N + ia, b * N + ib, column, ia, ib);
-                    }
-                }
-            }
-        }
-    });
+    // Per column: its blocks, and its state (no column swept yet).
+    const std::size_t columns = std::size_t(m.mBlockDim[0]) * std::size_t(m.mBlockDim[1]);
+    m.mColumnBlocks.assign(columns, 0);
+    for (std::size_t column = 0; column < columns; ++column) {
+        const std::int32_t* line = &m.mSlots[column * std::size_t(m.mBlockDim[2])];
+        const auto stores = [](std::int32_t slot) { return slot >= 0; };
+        m.mColumnBlocks[column] = std::int32_t(std::count_if(line, line + m.mBlockDim[2], stores));
+        m.mColumnCount += m.mColumnBlocks[column] > 0;
+    }
+    m.mColumns = std::make_unique<std::atomic<std::uint8_t>[]>(columns);
+    for (std::size_t column = 0; column < columns; ++column) {
+        m.mColumns[column].store(ShadowMap::kUnswept, std::memory_order_relaxed);
+    }
     return map;
-}
-
-} // namespace detail
-
-std::unique_ptr<ShadowMap>
-sweepShadowMap(const openvdb::FloatTree& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
-               double across, double along)
-{
-    return detail::sweepOver(TreeSweepVoxels(density), topology, toLightIndex, across, along);
-}
-
-std::unique_ptr<ShadowMap>
-sweepShadowMap(const LeafBricks& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
-               double across, double along)
-{
-    return detail::sweepOver(BrickVoxels(density), topology, toLightIndex, across, along);
-}
-
-std::unique_ptr<ShadowMap>
-sweepShadowMap(const DenseGrid& density, const SpanTopology& topology, const openvdb::Vec3d& toLightIndex,
-               double across, double along)
-{
-    return detail::sweepOver(DenseVoxels(density), topology, toLightIndex, across, along);
 }
 
 } // namespace zeta

@@ -1,3 +1,4 @@
+#include "core/parallel_for.h"
 #include "render/arena.h"
 #include "render/shadow_map.h"
 #include "integrate/shadow_march.h"
@@ -8,6 +9,7 @@
 #include "zeta/error.h"
 
 #include <gtest/gtest.h>
+#include <tbb/blocked_range.h>
 
 #include <cmath>
 #include <limits>
@@ -103,7 +105,7 @@ TEST(ShadowMap, HoldsTheDepthThroughAHomogeneousBoxAtAnObliqueLight)
     const Vec3d centre(11.5);
     std::uint64_t samples = 0;
     const double exact = reference.depth(centre, toLight, std::numeric_limits<double>::infinity(), samples);
-    const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
+    const auto map = makeShadowMap(topology, toLight, 0.5, 0.5);
     Density density{TreeVoxels(box->tree())};
     double D = 0.0;
     ASSERT_TRUE(map->depth(centre, density, D));
@@ -112,7 +114,7 @@ TEST(ShadowMap, HoldsTheDepthThroughAHomogeneousBoxAtAnObliqueLight)
     // blend's error there halves at least with the spacing.
     const std::vector<Vec3d> points = pointsIn(*box, 400);
     const double coarse = rmsAgainstReference(*map, *box, reference, toLight, points);
-    const double fine = rmsAgainstReference(*sweepShadowMap(box->tree(), topology, toLight, 0.25, 0.25), *box,
+    const double fine = rmsAgainstReference(*makeShadowMap(topology, toLight, 0.25, 0.25), *box,
                                             reference, toLight, points);
     EXPECT_LT(coarse, 0.03);
     EXPECT_LT(fine, coarse / 2.0) << coarse << " " << fine;
@@ -128,7 +130,7 @@ TEST(ShadowMap, ConvergesOnTheSmokePlumeAsTheSpacingFalls)
     const std::vector<Vec3d> points = pointsIn(grid, 1000);
     std::vector<double> rms;
     for (const double spacing : {2.0, 1.0, 0.5}) {
-        const auto map = sweepShadowMap(grid.tree(), topology, toLight, spacing, spacing);
+        const auto map = makeShadowMap(topology, toLight, spacing, spacing);
         rms.push_back(rmsAgainstReference(*map, grid, reference, toLight, points));
     }
     // Second order where the density is smooth; at least first order across its edges.
@@ -144,7 +146,7 @@ TEST(ShadowMap, AtItsNodesIsTheMidpointMarchAtTheAlongSpacing)
     const openvdb::FloatGrid& grid = plume.grid;
     const SpanTopology& topology = plume.topology;
     const Vec3d toLight = plume.toLight(Vec3d(-1.0, 1.0, 1.0));
-    const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
+    const auto map = makeShadowMap(topology, toLight, 0.5, 1.0);
     auto march = referenceMarcher(grid, map->worldSpacing());
     Density density{TreeVoxels(grid.tree())};
     double largest = 0.0;
@@ -175,7 +177,7 @@ TEST(ShadowMap, AlongAnIndexAxisItIsExactWhereTheMarchAtItsStepIsNot)
     const Vec3d toLight = plume.toLight(Vec3d(0.0, 0.0, 1.0));
     auto reference = plume.reference();
     const std::vector<Vec3d> points = pointsIn(grid, 1000);
-    const auto map = sweepShadowMap(grid.tree(), topology, toLight, 0.5, 1.0);
+    const auto map = makeShadowMap(topology, toLight, 0.5, 1.0);
     const double mapped = rmsAgainstReference(*map, grid, reference, toLight, points);
     auto march = referenceMarcher(grid, map->worldSpacing());
     double sum = 0.0;
@@ -189,21 +191,37 @@ TEST(ShadowMap, AlongAnIndexAxisItIsExactWhereTheMarchAtItsStepIsNot)
     EXPECT_LT(mapped, 0.01 * marched) << mapped << " " << marched;
 }
 
-TEST(ShadowMap, IsTheSameForAnyThreadCount)
+/// Columns are swept by whichever thread reads them first: lookups from two threads at once,
+/// racing to sweep the same columns, answer what one thread's do, to the bit.
+TEST(ShadowMap, IsTheSameWhicheverThreadsSweepItsColumns)
 {
     test::initOpenVdb();
     const auto grid = test::sparseIslands(5);
     const SpanTopology topology(*grid, SamplerKind::Trilinear);
     const Vec3d toLight = Vec3d(-0.3, 1.0, 0.2).unit();
-    const auto one = runInArena(1, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
-    const auto two = runInArena(2, [&](int) { return sweepShadowMap(grid->tree(), topology, toLight, 0.5, 0.5); });
-    ASSERT_EQ(one->blockCount(), two->blockCount());
-    Density density{TreeVoxels(grid->tree())};
-    for (const Vec3d& p : pointsIn(*grid, 5000)) {
-        double a = 0.0, b = 0.0;
-        ASSERT_TRUE(one->depth(p, density, a)) << p;
-        ASSERT_TRUE(two->depth(p, density, b)) << p;
-        EXPECT_EQ(a, b) << p;
+    const std::vector<Vec3d> points = pointsIn(*grid, 5000);
+    const auto lookups = [&](const ShadowMap& map, int threads) {
+        std::vector<double> D(points.size(), -1.0);
+        runInArena(threads, [&](int) {
+            parallelFor(tbb::blocked_range<std::size_t>(0, points.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
+                Density density{TreeVoxels(grid->tree())};
+                for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                    if (!map.depth(points[i], density, D[i])) D[i] = -2.0;
+                }
+            });
+            return 0;
+        });
+        return D;
+    };
+    const auto one = makeShadowMap(topology, toLight, 0.5, 0.5);
+    const auto two = makeShadowMap(topology, toLight, 0.5, 0.5);
+    EXPECT_EQ(one->columnsSwept(), 0u);
+    const std::vector<double> a = lookups(*one, 1), b = lookups(*two, 2);
+    EXPECT_GT(one->columnsSwept(), 0u);
+    EXPECT_EQ(one->columnsSwept(), two->columnsSwept());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        EXPECT_GE(a[i], 0.0) << points[i];
+        EXPECT_EQ(a[i], b[i]) << points[i];
     }
 }
 
@@ -213,7 +231,7 @@ TEST(ShadowMap, PointsItDoesNotCoverMarchExactly)
     const auto box = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {7, 7, 7}), 2.0f);
     const SpanTopology topology(*box, SamplerKind::Trilinear);
     const Vec3d toLight(0.0, 0.0, 1.0);
-    const auto map = sweepShadowMap(box->tree(), topology, toLight, 0.5, 0.5);
+    const auto map = makeShadowMap(topology, toLight, 0.5, 0.5);
     // Far below the box, in the light's path through it: no block there, so the march runs.
     const Vec3d below(3.5, 3.5, -40.0);
     Density density{TreeVoxels(box->tree())};
@@ -242,7 +260,7 @@ TEST(ShadowMap, AnEmptyMaskStoresNothingAndAnswersNowhere)
     test::initOpenVdb();
     const auto empty = openvdb::FloatGrid::create(0.0f);
     const SpanTopology topology(*empty, SamplerKind::Trilinear);
-    const auto map = sweepShadowMap(empty->tree(), topology, Vec3d(0.0, 1.0, 0.0), 0.5, 0.5);
+    const auto map = makeShadowMap(topology, Vec3d(0.0, 1.0, 0.0), 0.5, 0.5);
     EXPECT_EQ(map->blockCount(), 0u);
     Density density{TreeVoxels(empty->tree())};
     double D = 0.0;
@@ -256,13 +274,13 @@ TEST(ShadowMap, AVolumeTooFarFromTheOriginForItsLatticeIsRefused)
     far->tree().setValue(openvdb::Coord(1 << 29, 0, 0), 1.0f);
     const SpanTopology topology(*far, SamplerKind::Trilinear);
     try {
-        sweepShadowMap(far->tree(), topology, Vec3d(1.0, 0.0, 0.0), 0.25, 0.25);
+        makeShadowMap(topology, Vec3d(1.0, 0.0, 0.0), 0.25, 0.25);
         ADD_FAILURE() << "a lattice past 2^30 nodes was swept";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("--shadows map: the volume lies too far"), std::string::npos) << e.what();
     }
     // At a coarse spacing the same voxel is within reach.
-    EXPECT_GT(sweepShadowMap(far->tree(), topology, Vec3d(1.0, 0.0, 0.0), 4.0, 4.0)->blockCount(), 0u);
+    EXPECT_GT(makeShadowMap(topology, Vec3d(1.0, 0.0, 0.0), 4.0, 4.0)->blockCount(), 0u);
 }
 
 } // namespace shadow_map_test
