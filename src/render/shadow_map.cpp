@@ -180,7 +180,6 @@ makeShadowMap(const SpanTopology& topology, const openvdb::Vec3d& toLightIndex, 
         const std::int32_t* line = &m.mSlots[column * std::size_t(m.mBlockDim[2])];
         const auto stores = [](std::int32_t slot) { return slot >= 0; };
         m.mColumnBlocks[column] = std::int32_t(std::count_if(line, line + m.mBlockDim[2], stores));
-        m.mColumnCount += m.mColumnBlocks[column] > 0;
     }
     m.mColumns = std::make_unique<std::atomic<std::uint8_t>[]>(columns);
     for (std::size_t column = 0; column < columns; ++column) {

@@ -115,7 +115,7 @@ public:
     double worldSpacing() const { return mWorldAlong; }
     /// Blocks stored.
     std::size_t blockCount() const { return mValueCount / kBlockValues; }
-    /// Columns of blocks swept so far, and those stored.
+    /// Columns of blocks swept so far.
     std::size_t columnsSwept() const
     {
         std::size_t n = 0;
@@ -124,7 +124,6 @@ public:
         }
         return n;
     }
-    std::size_t columnCount() const { return mColumnCount; }
     /// Bytes of the blocks swept so far (the others' pages are never touched) and of the tables.
     std::size_t memoryBytes() const
     {
@@ -223,7 +222,6 @@ private:
     openvdb::Vec3d mNodeMin{0.0}, mNodeEnd{0.0};  ///< lattice coordinates the table covers
     std::vector<std::int32_t> mSlots;  ///< per block of the table: its slot in mValues, or -1
     std::vector<std::int32_t> mColumnBlocks;  ///< per column of the table: the blocks it stores
-    std::size_t mColumnCount = 0;  ///< columns that store a block
     /// Per column of the table: kUnswept, kSweeping or kSwept (written by the lookups).
     mutable std::unique_ptr<std::atomic<std::uint8_t>[]> mColumns;
     const LeafOccupancy* mOccupancy = nullptr;  ///< the mask's leaf bitmap, or none: sample everywhere
