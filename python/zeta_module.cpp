@@ -266,6 +266,7 @@ settingsOf(Settings& k, RenderJob& job)
     if (k.take("sampler", text)) s.sampler = parseChoice<SamplerKind>("sampler", text);
     if (k.take("quadrature", text)) s.quadrature = parseChoice<Quadrature>("quadrature", text);
     if (k.take("zeta", text)) s.zeta = parseChoice<ZetaMode>("zeta", text);
+    if (k.take("simd", text)) s.simd = parseChoice<SimdMode>("simd", text);
     if (k.take("shadows", text)) s.shadows = parseChoice<ShadowMode>("shadows", text);
     k.take("table_size", s.tableSize);
     k.take("step", s.stepVoxels);

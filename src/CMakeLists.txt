@@ -16,6 +16,9 @@ add_library(zeta_lib SHARED
   vdb/vdb_file.cpp
   generate/fractal_cloud.cpp
   integrate/optical_table.cpp
+  simd/simd_level.cpp
+  simd/brick_run_avx2.cpp
+  simd/brick_run_avx512.cpp
   scene/blackbody.cpp
   scene/transfer_function.cpp
   scene/json_reader.cpp
@@ -48,6 +51,13 @@ add_library(zeta_lib SHARED
 # The kernels are the library's largest files: each compiles on its own, in parallel.
 set_source_files_properties(render/kernels_emission_absorption.cpp render/kernels_single_scattering.cpp
                             render/kernels_transfer_function.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The SIMD kernels, each for its instruction set (simd_level.cpp dispatches at run time, so the
+# library itself stays baseline x86-64). Alone in their units, without the precompiled headers
+# (built for the baseline) or unity batches (which would spread the flags to other files).
+set_source_files_properties(simd/brick_run_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-Wno-maybe-uninitialized")
+set_source_files_properties(simd/brick_run_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512vl;-mavx512dq;-Wno-maybe-uninitialized")
+set_source_files_properties(simd/brick_run_avx2.cpp simd/brick_run_avx512.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 # The version header, generated from project(); installed beside zeta.h.
 configure_file(${PROJECT_SOURCE_DIR}/include/zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)
 # The public API is include/zeta/*.h alone (<zeta/zeta.h>); src/ is the library's own. The CLI

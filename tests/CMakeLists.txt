@@ -39,10 +39,13 @@ else()
     vdb/span_topology_test.cpp
     integrate/optical_table_test.cpp
     integrate/ray_march_test.cpp
+    integrate/depth_march_test.cpp
+    simd/brick_run_test.cpp
     integrate/convergence_order_test.cpp
     render/analytic_box_test.cpp
     render/hard_cases_test.cpp
     render/sparse_dense_test.cpp
+    render/simd_render_test.cpp
     render/determinism_test.cpp
     render/camera_test.cpp
     render/effects_test.cpp

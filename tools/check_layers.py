@@ -13,12 +13,13 @@ import sys
 # What each folder of src/ may include, besides itself; "zeta" is the public API (include/zeta).
 ALLOWED = {
     "core": {"zeta"},
-    "vdb": {"core", "zeta"},
+    "simd": {"zeta"},
+    "vdb": {"core", "simd", "zeta"},
     "generate": {"core", "zeta"},
     "integrate": {"core", "zeta"},
     "scene": {"core", "zeta"},
     "image": {"core", "zeta"},
-    "render": {"core", "vdb", "integrate", "scene", "image", "zeta"},
+    "render": {"core", "simd", "vdb", "integrate", "scene", "image", "zeta"},
     "vdb_render": {"core", "vdb", "render", "image", "zeta"},
     "accuracy": {"core", "vdb", "render", "image", "zeta"},
     "api": {"core", "vdb", "render", "vdb_render", "accuracy", "image", "scene", "zeta"},

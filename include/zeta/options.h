@@ -38,6 +38,10 @@ enum class ShadowMode {
     Map,    ///< directional lights: look it up in a light-aligned map, each column swept the first time a sample reads it (point lights march)
 };
 
+/// @brief Which instructions the inner loops use: the scalar path, or AVX2 / AVX-512 lanes
+/// (src/simd/), chosen at run time so one binary runs on any x86-64 machine.
+enum class SimdMode { Auto, Off, Avx2, Avx512 };
+
 /// Which optical model renders a job.
 enum class Model {
     Zeta,       ///< zeta's own: the job's scene (medium, lights, transfer function, settings)
@@ -99,6 +103,17 @@ struct Choices<ShadowMode> {
         {ShadowMode::Exact, "exact", "a shadow ray per sample and light"},
         {ShadowMode::Cache, "cache", "directional lights: per-voxel shadow depths blended at the sample"},
         {ShadowMode::Map, "map", "directional lights: shadow depths swept along the light, blended at the sample"},
+    }};
+};
+
+template <>
+struct Choices<SimdMode> {
+    static constexpr std::string_view option = "simd";
+    static constexpr std::array<Choice<SimdMode>, 4> entries{{
+        {SimdMode::Auto, "auto", "the widest this CPU has"},
+        {SimdMode::Off, "off", "scalar, one sample at a time"},
+        {SimdMode::Avx2, "avx2", "4 samples at a time (AVX2 and FMA)"},
+        {SimdMode::Avx512, "avx512", "8 samples at a time (AVX-512 F, VL and DQ)"},
     }};
 };
 

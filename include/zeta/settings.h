@@ -33,6 +33,7 @@ struct RenderSettings {
     std::vector<std::string> aovs;     ///< layers to compute beside RGBA (aov.h)
     bool dense = false;                ///< integrate through a dense copy, without the tree
     int threads = 0;                   ///< 0: all cores
+    SimdMode simd = SimdMode::Auto;    ///< the inner loops' instructions (refused if the CPU lacks them)
     /// Render only these pixels of the width x height image (a farm tile); the image holds
     /// them with its window set, and each is bit-identical to the whole render's.
     std::optional<PixelRect> crop;

@@ -29,6 +29,7 @@ struct RenderStats {
     std::uint64_t shadowCacheBytes = 0;  ///< shadow caches (--shadows cache)
     std::uint64_t shadowMapBytes = 0;    ///< shadow maps (--shadows map)
     std::string effects;           ///< the effects the kernel computed (EffectSet::describe)
+    std::string kernel;            ///< how it marched: "optical depth (telescoped), avx512", "product/sum"
 
     double skippedFraction() const { return boxLength > 0.0 ? 1.0 - spanLength / boxLength : 0.0; }
     double samplesPerSecond() const { return seconds > 0.0 ? double(samples) / seconds : 0.0; }

@@ -25,7 +25,7 @@ constexpr double kMinCoarsening = 1.5;
 constexpr double kMaxCoarsening = 4.0;
 
 std::string
-str(double v)
+numberText(double v)
 {
     std::ostringstream os;
     os << v;
@@ -95,8 +95,8 @@ renderWithErrorEstimate(const VolumeScene& volume, const RenderSettings& setting
     }
     e.render.image.layers.emplace_back("error", e.error);
     e.render.image.metadata.emplace_back("zeta:errorEstimate", "Richardson, order " + std::to_string(e.order) +
-                                                                   ", max " + str(e.maxError) + ", rms " +
-                                                                   str(e.rmsError));
+                                                                   ", max " + numberText(e.maxError) + ", rms " +
+                                                                   numberText(e.rmsError));
     return e;
 }
 
@@ -105,7 +105,7 @@ renderToTolerance(const VolumeScene& volume, const RenderSettings& settings, dou
                   const RenderControl& control)
 {
     if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-        throw InputError("--tolerance " + str(tolerance) + ": must be a finite number > 0");
+        throw InputError("--tolerance " + numberText(tolerance) + ": must be a finite number > 0");
     }
     RenderSettings s = settings;
     int renders = 0;
@@ -131,8 +131,8 @@ renderToTolerance(const VolumeScene& volume, const RenderSettings& settings, dou
     }
     if (met) e = std::move(best);
     e.renders = renders;
-    e.render.image.metadata.emplace_back("zeta:tolerance", str(tolerance) + (met ? " met" : " not met") +
-                                                               " at step " + str(e.stepVoxels) + " voxels");
+    e.render.image.metadata.emplace_back("zeta:tolerance", numberText(tolerance) + (met ? " met" : " not met") +
+                                                               " at step " + numberText(e.stepVoxels) + " voxels");
     return e;
 }
 

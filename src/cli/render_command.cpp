@@ -29,7 +29,7 @@ struct RenderArgs {
     SceneArgs scene;
     VdbRenderArgs vdb;
     std::string output, png, model = "zeta", aov;
-    std::string quadrature, zeta, shadows;
+    std::string quadrature, zeta, shadows, simd;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
     std::string crop, tile, frames, framingFrame, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
@@ -60,6 +60,7 @@ toScene(const RenderArgs& a)
     RenderSettings& s = scene.settings;
     if (!a.quadrature.empty()) s.quadrature = parseChoice<Quadrature>("--quadrature", a.quadrature);
     if (!a.zeta.empty()) s.zeta = parseChoice<ZetaMode>("--zeta", a.zeta);
+    if (!a.simd.empty()) s.simd = parseChoice<SimdMode>("--simd", a.simd);
     if (!a.shadows.empty()) s.shadows = parseChoice<ShadowMode>("--shadows", a.shadows);
     if (!a.tableSize.empty()) s.tableSize = parseInt("--table-size", a.tableSize, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (!a.step.empty()) s.stepVoxels = parseNumber("--step", a.step);
@@ -169,7 +170,7 @@ checkModelOptions(const RenderArgs& a)
     const SceneArgs& sc = a.scene;
     const std::pair<const char*, bool> zetaOnly[] = {
         {"--aov", !a.aov.empty()},           {"--quadrature", !a.quadrature.empty()}, {"--zeta", !a.zeta.empty()},
-        {"--table-size", !a.tableSize.empty()},  {"--shadow-step", !a.shadowStep.empty()},
+        {"--table-size", !a.tableSize.empty()},  {"--shadow-step", !a.shadowStep.empty()}, {"--simd", !a.simd.empty()},
         {"--offset", !a.offset.empty()},     {"--seed", !a.seed.empty()},             {"--jitter", a.jitter},
         {"--dense", a.dense},                {"--reference", a.reference},            {"--estimate-error", a.estimateError},
         {"--tolerance", !a.tolerance.empty()}, {"--sampler", !sc.sampler.empty()},    {"--extinction", !sc.extinction.empty()},
@@ -350,6 +351,8 @@ addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
         ->type_name("INT")->group(numerics);
     cmd->add_flag("--dense", args->dense, "Integrate through a dense copy of the grid: the reference path")
         ->group(numerics);
+    cmd->add_option("--simd", args->simd, "Inner loops' instructions: " + choiceHelp(d.simd))
+        ->type_name(choiceType<SimdMode>())->group(numerics);
 
     const std::string lights = "Lights and shadows";
     cmd->add_option("--shadows", args->shadows, "Shadow transmittance: " + choiceHelp(d.shadows))

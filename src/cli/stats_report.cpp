@@ -14,6 +14,7 @@ printStats(const RenderOutput& r)
     std::cout << std::fixed << std::setprecision(3);
     std::cout << "grid        " << r.label << "\n";
     if (!s.effects.empty()) std::cout << "effects     " << s.effects << "\n";
+    if (!s.kernel.empty()) std::cout << "kernel      " << s.kernel << "\n";
     if (r.camera) std::cout << "camera      " << r.camera->describe() << "\n";
     std::cout << "rays        " << s.rays << " (" << s.raysHit << " enter the volume)\n"
               << "samples     " << s.samples << " primary, " << s.shadowSamples << " shadow\n"

@@ -15,6 +15,7 @@
 #include "render/pixel_loop.h"
 #include "render/render_budget.h"
 #include "render/shadow_lookup.h"
+#include "simd/brick_run.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/samplers.h"
@@ -62,6 +63,8 @@ struct KernelContext {
     const DenseGrid* denseDensity = nullptr;      ///< dense path
     const DenseGrid* denseField = nullptr;
     bool wholeRays = false;              ///< sparse path, but gaps are not homogeneous: walk every sample
+    SimdMode simd = SimdMode::Off;       ///< the SIMD form the CPU runs (resolved: never Auto)
+    SumBrickRun sumBrickRun = nullptr;   ///< its sum over a brick's run of samples; null: scalar
     // Numerics.
     double dt = 0.0;                     ///< world step
     double minTransmittance = 1e-6;
@@ -274,10 +277,14 @@ RenderStats
 Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::run(const KernelContext& c)
 {
     const bool dense = c.denseDensity != nullptr;
+    RenderStats stats;
     if (c.sampler == SamplerKind::Nearest) {
-        return dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
+        stats = dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
+    } else {
+        stats = dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
     }
-    return dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
+    stats.kernel = "product/sum, scalar";
+    return stats;
 }
 
 template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind Lights, bool Constant, bool Aovs,

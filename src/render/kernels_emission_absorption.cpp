@@ -1,5 +1,6 @@
 #include "integrate/cell_march.h"
 #include "integrate/linear_march.h"
+#include "render/depth_kernel.h"
 #include "render/kernels.h"
 
 namespace zeta {
@@ -8,11 +9,13 @@ namespace {
 
 /// Riemann kernels without lights: each combination of emission, constant term and AOVs, and
 /// a colour grid where there is something for it to tint (emission, or the constant terms'
-/// ambient).
+/// ambient). A source constant along every ray (no emission grid, no colour grid) takes the
+/// telescoped kernel unless AOVs need T sample by sample.
 template <typename ExtinctionT>
 RenderStats
 runRiemann(const KernelContext& c, const EffectSet& e, bool aovs)
 {
+    if (!e.emission && !e.tint && !aovs) return DepthKernel<typename ExtinctionT::Spectrum>::run(c);
     auto withAovs = [&](auto emission, auto constant, auto tint) {
         constexpr EmissionKind E = decltype(emission)::value;
         constexpr bool C = decltype(constant)::value, T = decltype(tint)::value;

@@ -8,6 +8,7 @@
 #include "render/shadow_cache.h"
 #include "render/shadow_map.h"
 #include "scene/blackbody.h"
+#include "simd/simd_level.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/span_topology.h"
@@ -150,6 +151,8 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     c.map = transform.baseMap().get();
     c.box = valueVoxels.empty() ? openvdb::BBoxd() : supportBox(valueVoxels, s.sampler);
     c.sampler = s.sampler;
+    c.simd = resolveSimd(s.simd);
+    c.sumBrickRun = sumBrickRunFor(c.simd);
     c.dt = s.stepVoxels * volume.minVoxelSize();
     c.minTransmittance = s.minTransmittance;
     c.image = &result.image;

@@ -4,6 +4,7 @@
 
 #include "core/format.h"
 #include "core/vector_checks.h"
+#include "simd/simd_level.h"
 #include "zeta/error.h"
 #include "zeta/image_parts.h"
 #include "zeta/limits.h"
@@ -38,6 +39,7 @@ validate(const RenderSettings& s)
     if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
         fail("--quadrature exact integrates piecewise-constant voxels: it needs --sampler nearest");
     }
+    resolveSimd(s.simd);  // names --simd where this CPU lacks what it asks for
     if (s.threads < 0 || s.threads > kMaxThreads) {
         fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
     }

@@ -191,7 +191,7 @@ parseCamera(const Node& n, CameraSettings& c)
 void
 parseRender(const Node& n, RenderSettings& s)
 {
-    n.requireObject({"resolution", "sampler", "quadrature", "zeta", "table_size", "step", "offset", "jitter", "seed",
+    n.requireObject({"resolution", "sampler", "quadrature", "zeta", "simd", "table_size", "step", "offset", "jitter", "seed",
                      "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads"});
     if (const auto f = n.get("resolution")) {
         f->requireArray("2 integers [width, height]", 2);
@@ -203,6 +203,7 @@ parseRender(const Node& n, RenderSettings& s)
     }
     if (const auto f = n.get("quadrature")) s.quadrature = readChoice<Quadrature>(*f);
     if (const auto f = n.get("zeta")) s.zeta = readChoice<ZetaMode>(*f);
+    if (const auto f = n.get("simd")) s.simd = readChoice<SimdMode>(*f);
     if (const auto f = n.get("table_size")) s.tableSize = int(readInteger(*f, 1, kMaxTableSize));
     if (const auto f = n.get("step")) s.stepVoxels = readNumber(*f, kPositive);
     if (const auto f = n.get("offset")) s.offset = readNumber(*f, kFraction);

@@ -32,7 +32,7 @@ constexpr double kSrgbGamma = 2.4;
 /// The shortest text that reads back as @a v (0.1 prints as 0.1, not 0.10000000000000001),
 /// so that a message shows the numbers as the file has them.
 std::string
-str(double v)
+shortestText(double v)
 {
     char buf[32];
     const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
@@ -68,10 +68,10 @@ validatePoints(const std::vector<std::pair<double, Value>>& points, const std::s
     for (std::size_t i = 0; i < points.size(); ++i) {
         const std::string at = path + "[" + std::to_string(i) + "]";
         const double x = points[i].first;
-        if (!std::isfinite(x)) throw InputError(at + ": density value " + str(x) + " is not finite");
+        if (!std::isfinite(x)) throw InputError(at + ": density value " + shortestText(x) + " is not finite");
         if (i > 0 && !(x > points[i - 1].first)) {
-            throw InputError(at + ": density value " + str(x) + " is not greater than the previous one (" +
-                             str(points[i - 1].first) + "); values must be strictly increasing");
+            throw InputError(at + ": density value " + shortestText(x) + " is not greater than the previous one (" +
+                             shortestText(points[i - 1].first) + "); values must be strictly increasing");
         }
         const std::string wrong = problem(points[i].second);
         if (!wrong.empty()) throw InputError(at + ": " + wrong);
@@ -144,8 +144,8 @@ readQuads(const nlohmann::json& json, const std::string& where, CheckValue check
         if (component != 0) {
             checkValue(v, component, at);
         } else if (point > 0 && !(v > quads[point - 1][0])) {
-            throw InputError(at + ": x " + str(v) + " is not greater than the previous x (" +
-                             str(quads[point - 1][0]) + "); x must be strictly increasing");
+            throw InputError(at + ": x " + shortestText(v) + " is not greater than the previous x (" +
+                             shortestText(quads[point - 1][0]) + "); x must be strictly increasing");
         }
     }
     return quads;
@@ -202,11 +202,11 @@ TransferFunction::validate(const std::string& where) const
     validatePoints(color, where + ".color", [](const openvdb::Vec3d& c) {
         const bool good = isNonNegativeFinite(c[0]) && isNonNegativeFinite(c[1]) && isNonNegativeFinite(c[2]);
         if (good) return std::string();
-        return "colour (" + str(c[0]) + ", " + str(c[1]) + ", " + str(c[2]) + ") must be finite and >= 0";
+        return "colour (" + shortestText(c[0]) + ", " + shortestText(c[1]) + ", " + shortestText(c[2]) + ") must be finite and >= 0";
     });
     validatePoints(extinction, where + ".extinction", [](double sigma) {
         if (isNonNegativeFinite(sigma)) return std::string();
-        return "extinction " + str(sigma) + " must be finite and >= 0";
+        return "extinction " + shortestText(sigma) + " must be finite and >= 0";
     });
 }
 
@@ -214,7 +214,7 @@ TransferFunction
 TransferFunction::fromParaViewFile(const std::string& path, const std::string& name, double extinctionScale)
 {
     if (!isNonNegativeFinite(extinctionScale)) {
-        throw InputError(path + ": extinction scale " + str(extinctionScale) + " must be finite and >= 0");
+        throw InputError(path + ": extinction scale " + shortestText(extinctionScale) + " must be finite and >= 0");
     }
     const nlohmann::json root = readJsonFile(path);
     const auto [map, prefix] = pickMap(root, path, name);
@@ -227,7 +227,7 @@ TransferFunction::fromParaViewFile(const std::string& path, const std::string& n
         throw InputError(where + "RGBPoints: missing (a map without it cannot be used)");
     }
     const auto colors = readQuads(*rgbPoints, where + "RGBPoints", [](double c, std::size_t, const std::string& at) {
-        if (!(c >= 0.0 && c <= 1.0)) throw InputError(at + ": colour component " + str(c) + " is outside [0, 1]");
+        if (!(c >= 0.0 && c <= 1.0)) throw InputError(at + ": colour component " + shortestText(c) + " is outside [0, 1]");
     });
     for (const auto& q : colors) {
         tf.color.emplace_back(q[0], openvdb::Vec3d(srgbToLinear(q[1]), srgbToLinear(q[2]), srgbToLinear(q[3])));
@@ -241,7 +241,7 @@ TransferFunction::fromParaViewFile(const std::string& path, const std::string& n
     const auto opacities =
         readQuads(*points, where + "Points", [](double v, std::size_t component, const std::string& at) {
             if (component == kOpacity && !(v >= 0.0 && v <= 1.0)) {
-                throw InputError(at + ": opacity " + str(v) + " is outside [0, 1]");
+                throw InputError(at + ": opacity " + shortestText(v) + " is outside [0, 1]");
             }
         });
     for (const auto& q : opacities) tf.extinction.emplace_back(q[0], q[kOpacity] * extinctionScale);

@@ -15,6 +15,8 @@ LeafBricks::fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, co
             for (int dz = 0; dz < 2; ++dz) {
                 const openvdb::Coord block = origin.offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim);
                 const auto* leaf = acc.probeConstLeaf(block);
+                // Why the buffer's array: LeafNode::getValue checks for delayed loading per value.
+                const float* values = leaf ? leaf->buffer().data() : nullptr;
                 const float constant = leaf ? 0.0f : acc.getValue(block);
                 // Local ranges inside the brick: [0, 8) of the block itself, [8, 9) of a neighbour.
                 const int x0 = dx * kLeafDim, x1 = dx ? kBrickDim : kLeafDim;
@@ -22,11 +24,9 @@ LeafBricks::fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, co
                 const int z0 = dz * kLeafDim, z1 = dz ? kBrickDim : kLeafDim;
                 for (int x = x0; x < x1; ++x) {
                     for (int y = y0; y < y1; ++y) {
-                        for (int z = z0; z < z1; ++z) {
-                            brick[LeafBricks::offset(x, y, z)] =
-                                leaf ? leaf->getValue(openvdb::Index(((x - x0) << 6) | ((y - y0) << 3) | (z - z0)))
-                                     : constant;
-                        }
+                        float* row = brick + LeafBricks::offset(x, y, 0);
+                        const float* from = values ? values + (((x - x0) << 6) | ((y - y0) << 3)) : nullptr;
+                        for (int z = z0; z < z1; ++z) row[z] = from ? from[z - z0] : constant;
                     }
                 }
             }

@@ -82,7 +82,7 @@ def test_progress_is_called_and_reaches_one():
 
 
 def test_the_gil_is_released_while_rendering():
-    """Another Python thread keeps running during a render of a second or so."""
+    """Another Python thread keeps running during a render of a second or so (640x480 at step 0.05: the telescoped kernel renders 320x240 in 0.15 s)."""
     ticks = []
     stop = threading.Event()
 
@@ -94,7 +94,7 @@ def test_the_gil_is_released_while_rendering():
     thread = threading.Thread(target=tick)
     thread.start()
     t0 = time.monotonic()
-    zeta.render(cube_grid(half=24), res=(320, 240), step=0.05, threads=1)
+    zeta.render(cube_grid(half=24), res=(640, 480), step=0.05, threads=1)
     t1 = time.monotonic()
     stop.set()
     thread.join()

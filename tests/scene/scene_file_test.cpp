@@ -87,7 +87,7 @@ TEST(SceneFile, FullExampleFillsEveryField)
       "ambient": [0.01, 0.02, 0.03],
       "camera": {"eye": [0, 0, 100], "lookat": [1, 2, 3], "up": [0, 0, 1], "fov": 30},
       "render": {"resolution": [320, 200], "sampler": "nearest", "quadrature": "exact", "zeta": "exact",
-                 "table_size": 1024, "step": 0.25, "offset": 0.125, "jitter": true,
+                 "simd": "off", "table_size": 1024, "step": 0.25, "offset": 0.125, "jitter": true,
                  "seed": 18446744073709551615, "min_transmittance": 0.001, "background": [0.1, 0.2, 0.3],
                  "shadows": "cache", "shadow_step": 2, "dense": true, "threads": 3},
       "outputs": [{"path": "smoke.exr", "aovs": ["transmittance", "depth"]}, {"path": "/abs/smoke.PNG"}]
@@ -140,6 +140,7 @@ TEST(SceneFile, FullExampleFillsEveryField)
     EXPECT_EQ(r.sampler, SamplerKind::Nearest);
     EXPECT_EQ(r.quadrature, Quadrature::Exact);
     EXPECT_EQ(r.zeta, ZetaMode::Exact);
+    EXPECT_EQ(r.simd, SimdMode::Off);
     EXPECT_EQ(r.tableSize, 1024);
     EXPECT_EQ(r.stepVoxels, 0.25);
     EXPECT_EQ(r.offset, 0.125);
@@ -496,6 +497,10 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
          R"("nearest")"},
         {withVolume(R"("render": {"zeta": "fast"})"),
          R"(scene.json: render.zeta: expected one of "table", "exact", got "fast")"},
+        {withVolume(R"("render": {"simd": "neon"})"),
+         R"(scene.json: render.simd: expected one of "auto", "off", "avx2", "avx512", got "neon")"},
+        {withVolume(R"("render": {"simd": 2})"),
+         R"(scene.json: render.simd: expected one of "auto", "off", "avx2", "avx512", got 2)"},
         {withVolume(R"("render": {"shadows": "soft"})"),
          R"(scene.json: render.shadows: expected one of "exact", "cache", "map", got "soft")"},
         {withVolume(R"("render": {"background": [0, 0, -1]})"),

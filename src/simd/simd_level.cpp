@@ -1,0 +1,48 @@
+#include "simd/simd_level.h"
+
+#include <string>
+
+namespace zeta {
+
+bool
+simdSupported(SimdMode mode)
+{
+    // libgcc's checks include the OS's support for the wider registers (XCR0).
+    switch (mode) {
+    case SimdMode::Auto:
+    case SimdMode::Off: return true;
+    case SimdMode::Avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case SimdMode::Avx512:
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+               __builtin_cpu_supports("avx512dq") && simdSupported(SimdMode::Avx2);
+    }
+    return false;
+}
+
+SimdMode
+resolveSimd(SimdMode mode)
+{
+    if (mode == SimdMode::Auto) {
+        if (simdSupported(SimdMode::Avx512)) return SimdMode::Avx512;
+        return simdSupported(SimdMode::Avx2) ? SimdMode::Avx2 : SimdMode::Off;
+    }
+    if (!simdSupported(mode)) {
+        throw InputError("--simd " + std::string(nameOf(mode)) + ": this CPU does not have these instructions (--simd " +
+                         std::string(nameOf(resolveSimd(SimdMode::Auto))) + " is the widest it has)");
+    }
+    return mode;
+}
+
+SumBrickRun
+sumBrickRunFor(SimdMode resolved)
+{
+    switch (resolved) {
+    case SimdMode::Avx512: return &sumBrickRunAvx512;
+    case SimdMode::Avx2: return &sumBrickRunAvx2;
+    case SimdMode::Auto:
+    case SimdMode::Off: break;
+    }
+    return nullptr;
+}
+
+} // namespace zeta

@@ -1,0 +1,20 @@
+#pragma once
+/// @file simd_level.h
+/// @brief Which SIMD forms this CPU runs, and the kernels of each.
+
+#include "simd/brick_run.h"
+#include "zeta/options.h"
+
+namespace zeta {
+
+/// Whether this CPU (and its OS) runs @a mode's instructions; Auto and Off: always.
+bool simdSupported(SimdMode mode);
+
+/// @brief @a mode as a render runs it: Auto becomes the widest this CPU has.
+/// @throws InputError naming --simd where the CPU lacks the instructions asked for.
+SimdMode resolveSimd(SimdMode mode);
+
+/// The brick-run sum of a resolved mode; nullptr for Off (the scalar path).
+SumBrickRun sumBrickRunFor(SimdMode resolved);
+
+} // namespace zeta

@@ -1,0 +1,150 @@
+/// Every SIMD form renders the scalar path's image (to 1e-6 per channel, every pixel) of every
+/// bundled scene and every real file; the telescoped kernel renders the product/sum's.
+
+#include "simd/simd_level.h"
+#include "support/test_volumes.h"
+#include "zeta/image_difference.h"
+#include "zeta/render_job.h"
+#include "zeta/scene_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace zeta {
+namespace simd_render_test {
+
+/// The agreement the project promises between a SIMD form and the scalar path.
+constexpr double kSimdTolerance = 1e-6;
+/// Between the telescoped kernel and the product/sum with the exact zeta: float rounding.
+constexpr double kTelescopedTolerance = 1e-6;
+
+std::vector<SimdMode>
+formsOfThisCpu()
+{
+    std::vector<SimdMode> forms;
+    for (const SimdMode m : {SimdMode::Avx2, SimdMode::Avx512}) {
+        if (simdSupported(m)) forms.push_back(m);
+    }
+    return forms;
+}
+
+/// The scene files under assets/scenes/, rendered small.
+std::vector<std::string>
+bundledScenes()
+{
+    std::vector<std::string> paths;
+    for (const auto& e : std::filesystem::directory_iterator(std::string(ZETA_REPO_ASSETS) + "/scenes")) {
+        if (e.path().extension() == ".json") paths.push_back(e.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    return paths;
+}
+
+/// Renders @a job with each form and the scalar path; expects the same image.
+void
+expectFormsMatchScalar(RenderJob job, const std::string& what)
+{
+    job.scene.settings.simd = SimdMode::Off;
+    const RenderOutput scalar = render(job);
+    EXPECT_GT(channelMean(scalar.image, 3), 1e-4) << what << " renders empty";
+    for (const SimdMode form : formsOfThisCpu()) {
+        job.scene.settings.simd = form;
+        const RenderOutput simd = render(job);
+        const auto d = compareImages(simd.image, scalar.image);
+        EXPECT_LE(d.maxAbs, kSimdTolerance) << what << " (" << nameOf(form) << "): " << d.describe();
+        EXPECT_EQ(simd.stats.samples, scalar.stats.samples) << what << " (" << nameOf(form) << ")";
+    }
+}
+
+TEST(SimdRender, EveryFormRendersTheScalarImageOfEveryBundledScene)
+{
+    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    const std::vector<std::string> scenes = bundledScenes();
+    ASSERT_GE(scenes.size(), 4u);
+    for (const std::string& path : scenes) {
+        RenderJob job;
+        job.scene = loadSceneFile(path);
+        if (!std::filesystem::exists(job.scene.volume.file)) {
+            ADD_FAILURE() << path << ": its volume " << job.scene.volume.file << " is missing";
+            continue;
+        }
+        job.scene.settings.width = 96;
+        job.scene.settings.height = 72;
+        expectFormsMatchScalar(job, path);
+    }
+}
+
+class SimdRealFile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimdRealFile, EveryFormRendersTheScalarImage)
+{
+    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    RenderJob job;
+    job.scene.volume.file = path;
+    job.scene.volume.fromLevelSet = GetParam().find("levelset") != std::string::npos;
+    job.scene.settings.width = 96;
+    job.scene.settings.height = 72;
+    expectFormsMatchScalar(job, GetParam() + ", emission-absorption");
+    job.scene.medium.source = openvdb::Vec3d(0.0);
+    job.scene.settings.background = openvdb::Vec3d(0.2, 0.5, 1.0);
+    expectFormsMatchScalar(job, GetParam() + ", absorption over a background");
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedAssets, SimdRealFile,
+                         ::testing::Values("smoke1.vdb", "sphere_levelset.vdb", "cube_levelset.vdb",
+                                           "usd_density_heat.vdb"),
+                         [](const auto& info) { return info.param.substr(0, info.param.find('.')); });
+
+TEST(SimdRender, TheWidestFormRunsTheTelescopedKernelOnSmoke)
+{
+    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    RenderJob job;
+    job.scene.volume.file = std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb";
+    job.scene.settings.width = 32;
+    job.scene.settings.height = 24;
+    const RenderOutput out = render(job);
+    EXPECT_EQ(out.stats.kernel, "optical depth (telescoped), " + std::string(nameOf(resolveSimd(SimdMode::Auto))));
+}
+
+TEST(TelescopedKernel, RendersTheProductSumImage)
+{
+    // The AOVs keep the product/sum kernel (they need T sample by sample): the same scene with
+    // and without them, grey and chromatic, with a source, an ambient and a background.
+    RenderJob job;
+    job.scene.volume.file = std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb";
+    job.scene.settings.width = 96;
+    job.scene.settings.height = 72;
+    job.scene.settings.zeta = ZetaMode::Exact;
+    job.scene.settings.background = openvdb::Vec3d(0.1, 0.2, 0.4);
+    auto compare = [&](const std::string& what) {
+        job.scene.settings.aovs.clear();
+        const RenderOutput telescoped = render(job);
+        job.scene.settings.aovs = {"transmittance"};
+        const RenderOutput product = render(job);
+        ASSERT_EQ(telescoped.stats.kernel.rfind("optical depth (telescoped)", 0), 0u) << what;
+        ASSERT_EQ(product.stats.kernel, "product/sum, scalar") << what;
+        Image rgba = product.image;
+        rgba.layers.clear();
+        const auto d = compareImages(telescoped.image, rgba);
+        EXPECT_LE(d.maxAbs, kTelescopedTolerance) << what << ": " << d.describe();
+        EXPECT_EQ(telescoped.stats.samples, product.stats.samples) << what;
+        EXPECT_EQ(telescoped.stats.terminated, product.stats.terminated) << what;
+        EXPECT_GT(channelMean(product.image, 3), 1e-3) << what << " renders empty";
+    };
+    compare("grey, constant source");
+    job.scene.medium.source = openvdb::Vec3d(0.0);
+    compare("grey, absorption only");
+    job.scene.medium.sigmaA = openvdb::Vec3d(0.5, 1.0, 2.0);
+    job.scene.medium.source = openvdb::Vec3d(1.0, 0.5, 0.25);
+    compare("chromatic, constant source");
+    job.scene.settings.minTransmittance = 0.0;
+    compare("chromatic, no early termination");
+}
+
+} // namespace simd_render_test
+} // namespace zeta
