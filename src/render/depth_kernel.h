@@ -3,9 +3,12 @@
 /// @brief The kernel of rays whose source is constant along them (absorption only, a constant
 /// source, the ambient): one density integral and one exp per ray (depth_march.h).
 ///
-/// render() takes it for the riemann rule without emission grids, lights, colour grid or AOVs
-/// (the AOVs need T sample by sample); its image is the product/sum kernel's to rounding
-/// (DepthKernel tests pin it).
+/// render() takes it for the riemann rule without lights, colour grid or AOVs (the AOVs need T
+/// sample by sample), and without emission grids other than the density emitting linearly in
+/// itself: riemann's emission term j dt (1 - zeta) / x with j = e * density and x = sigma *
+/// density * dt is (e / sigma) (1 - zeta), a constant source, so that sum telescopes too, to
+/// e D phi(sigma D) with phi(x) = (1 - e^-x) / x (finite where sigma is 0). Its image is the
+/// product/sum kernel's to rounding (TelescopedKernel tests pin it).
 
 #include "integrate/depth_march.h"
 #include "render/kernel.h"
@@ -71,6 +74,7 @@ struct DepthKernel {
         const double stop = stopDepth(c, sigma);
         // The source every step carries: riemann's g = L (1 - zeta) sums to L (1 - T).
         const openvdb::Vec3d L = c.constant.source + c.constant.ambient;
+        const openvdb::Vec3d e = c.densityEmitsLinearly ? c.emissionPerDensity : openvdb::Vec3d(0.0);
         const Worker prototype{sampler<Sampler, Dense>(c),
                                c.topology && !Dense ? std::optional<Walker>(Path::walker(c)) : std::optional<Walker>()};
         tbb::enumerable_thread_specific<Worker> workers(prototype);
@@ -81,6 +85,7 @@ struct DepthKernel {
                 const detail::PixelRay pr = detail::pixelRay(c, i, j);
                 ++s.rays;
                 SpectrumT T(1.0), alpha(0.0);
+                double D = 0.0;
                 if (pr.lattice) {
                     const RayLattice& ray = *pr.lattice;
                     DepthResult r;
@@ -94,8 +99,12 @@ struct DepthKernel {
                     s.cappedRays += pr.capped ? 1 : 0;
                     T = perChannel(sigma, [&](double sc) { return std::exp(-sc * r.D); });
                     alpha = perChannel(sigma, [&](double sc) { return -std::expm1(-sc * r.D); });
+                    D = r.D;
                 }
-                const openvdb::Vec3d rgb = L * toRgb(alpha) + c.I0 * toRgb(T);
+                const openvdb::Vec3d sigmaRgb = toRgb(sigma);
+                openvdb::Vec3d emitted(0.0);
+                for (int ch = 0; ch < 3; ++ch) emitted[ch] = e[ch] * D * OpticalTable::phi(sigmaRgb[ch] * D);
+                const openvdb::Vec3d rgb = L * toRgb(alpha) + emitted + c.I0 * toRgb(T);
                 float* px = c.image->pixel(i, j);
                 px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]);
                 px[3] = float(meanChannel(alpha));

@@ -55,6 +55,10 @@ struct KernelContext {
     const openvdb::math::MapBase* map = nullptr;  ///< index <-> world of the density grid
     openvdb::BBoxd box;                  ///< support box
     const openvdb::FloatGrid* field = nullptr;    ///< emission or temperature grid
+    bool fieldIsDensity = false;         ///< field is the density grid: its bricks and copy are the density's
+    /// The field is the density and emits linearly in it: j = emissionPerDensity * density.
+    bool densityEmitsLinearly = false;
+    openvdb::Vec3d emissionPerDensity{0.0};
     const openvdb::Vec3SGrid* color = nullptr;    ///< colour grid
     const LeafBricks* densityBricks = nullptr;    ///< sparse path: the density's stencils
     const LeafBricks* fieldBricks = nullptr;      ///< sparse path: the field's

@@ -9,13 +9,16 @@ namespace {
 
 /// Riemann kernels without lights: each combination of emission, constant term and AOVs, and
 /// a colour grid where there is something for it to tint (emission, or the constant terms'
-/// ambient). A source constant along every ray (no emission grid, no colour grid) takes the
-/// telescoped kernel unless AOVs need T sample by sample.
+/// ambient). A source constant along every ray takes the telescoped kernel unless AOVs need T
+/// sample by sample: the constant terms, and the density emitting linearly in itself (its
+/// source j / sigma_t is then a constant too); not a colour grid, nor any other emission.
 template <typename ExtinctionT>
 RenderStats
 runRiemann(const KernelContext& c, const EffectSet& e, bool aovs)
 {
-    if (!e.emission && !e.tint && !aovs) return DepthKernel<typename ExtinctionT::Spectrum>::run(c);
+    if (!e.tint && !aovs && (!e.emission || c.densityEmitsLinearly)) {
+        return DepthKernel<typename ExtinctionT::Spectrum>::run(c);
+    }
     auto withAovs = [&](auto emission, auto constant, auto tint) {
         constexpr EmissionKind E = decltype(emission)::value;
         constexpr bool C = decltype(constant)::value, T = decltype(tint)::value;
@@ -24,8 +27,13 @@ runRiemann(const KernelContext& c, const EffectSet& e, bool aovs)
     };
     using None = std::integral_constant<EmissionKind, EmissionKind::None>;
     using Field = std::integral_constant<EmissionKind, EmissionKind::Field>;
+    using Density = std::integral_constant<EmissionKind, EmissionKind::Density>;
     using Yes = std::true_type;
     using No = std::false_type;
+    // The density grid emitting through the field's table: one sample serves both terms.
+    if (e.emission && c.fieldIsDensity && !e.tint) {
+        return e.constant ? withAovs(Density{}, Yes{}, No{}) : withAovs(Density{}, No{}, No{});
+    }
     if (e.emission) {
         if (e.tint) return e.constant ? withAovs(Field{}, Yes{}, Yes{}) : withAovs(Field{}, No{}, Yes{});
         return e.constant ? withAovs(Field{}, Yes{}, No{}) : withAovs(Field{}, No{}, No{});

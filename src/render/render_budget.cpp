@@ -40,7 +40,7 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
                       : std::uint64_t(s.width) * std::uint64_t(s.height);
     b.imageBytes = double(b.pixels) * double(4 + layers) * sizeof(float);
     const openvdb::CoordBBox voxels = scene.valueVoxels();
-    const double grids = scene.field ? 2.0 : 1.0;
+    const double grids = scene.field && !scene.fieldIsDensity ? 2.0 : 1.0;
     if (s.dense && !voxels.empty()) {
         const openvdb::Coord d = voxels.dim();
         b.denseBytes = grids * double(d.x() + 4) * double(d.y() + 4) * double(d.z() + 4) * sizeof(float);

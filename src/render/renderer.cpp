@@ -178,6 +178,7 @@ mediumOf(KernelContext& c, Tables& tables, const VolumeScene& scene, const Rende
     const Medium& m = scene.medium;
     const DensityVolume& volume = scene.density;
     c.field = effects.emission ? &scene.field->grid() : nullptr;
+    c.fieldIsDensity = c.field && scene.fieldIsDensity;
     c.color = effects.tint ? scene.color.get() : nullptr;
     c.sigmaPerValue = (m.sigmaA + m.sigmaS) * m.densityScale;
     c.backgroundDensity = volume.grid().background();
@@ -203,6 +204,8 @@ mediumOf(KernelContext& c, Tables& tables, const VolumeScene& scene, const Rende
     } else if (effects.emission) {
         tables.emission = emissionTable(scene);
         c.emission = &tables.emission;
+        c.densityEmitsLinearly = scene.fieldIsDensity && scene.fieldRole == VolumeScene::FieldRole::Emission;
+        c.emissionPerDensity = m.emissionColor * m.emissionScale;
         c.backgroundEmission = tables.emission(scene.field->grid().background());
     }
     if (s.zeta == ZetaMode::Table) {
@@ -247,7 +250,7 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
 {
     const openvdb::FloatGrid& density = scene.density.grid();
     std::vector<const openvdb::FloatGrid*> spanGrids{&density};
-    if (c.field) spanGrids.push_back(c.field);
+    if (c.field && !c.fieldIsDensity) spanGrids.push_back(c.field);
     const bool cached = effects.lights && s.shadows == ShadowMode::Cache;
     const bool mapped = effects.lights && s.shadows == ShadowMode::Map;
     control.check();
@@ -258,17 +261,19 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
         openvdb::CoordBBox box = scene.valueVoxels();
         box.expand(filterRadius(s.sampler) + 1);
         r.denseDensity = std::make_unique<DenseGrid>(density, box);
-        if (c.field) r.denseField = std::make_unique<DenseGrid>(*c.field, box);
+        if (c.field && !c.fieldIsDensity) r.denseField = std::make_unique<DenseGrid>(*c.field, box);
         c.denseDensity = r.denseDensity.get();
-        c.denseField = r.denseField.get();
+        c.denseField = c.fieldIsDensity ? c.denseDensity : r.denseField.get();
     } else {
         c.topology = r.topology.get();
         // The sparse path's stencils; the dense path (and its shadow caches) read the copies.
         r.densityBricks = std::make_unique<LeafBricks>(density.tree(), &r.topology->mask().tree());
         control.check();
-        if (c.field) r.fieldBricks = std::make_unique<LeafBricks>(c.field->tree(), &r.topology->mask().tree());
+        if (c.field && !c.fieldIsDensity) {
+            r.fieldBricks = std::make_unique<LeafBricks>(c.field->tree(), &r.topology->mask().tree());
+        }
         c.densityBricks = r.densityBricks.get();
-        c.fieldBricks = r.fieldBricks.get();
+        c.fieldBricks = c.fieldIsDensity ? c.densityBricks : r.fieldBricks.get();
         // Lights meet a non-zero background: the gaps' in-scattering varies, so walk them.
         c.wholeRays = effects.lights && c.backgroundDensity != 0.0;
     }

@@ -103,7 +103,9 @@ VolumeScene::load(const Scene& scene)
     }
     if (b.emission || b.temperature) {
         const std::string& selector = b.emission ? *b.emission : *b.temperature;
-        vs.field.emplace(DensityVolume::load(b.file, selector, policy));
+        // The density's own grid (a level set's fog is not its distances): shared, not read again.
+        vs.fieldIsDensity = !b.fromLevelSet && selector == b.density;
+        vs.field.emplace(vs.fieldIsDensity ? vs.density : DensityVolume::load(b.file, selector, policy));
         vs.fieldRole = b.emission ? FieldRole::Emission : FieldRole::Temperature;
     }
     if (b.color) vs.color = loadColorGrid(b.file, *b.color, vs.density);
@@ -124,7 +126,8 @@ VolumeScene::fromGrids(const Scene& scene, const VolumeGrids& grids)
     }
     if (const openvdb::GridBase::Ptr& field = grids.emission ? grids.emission : grids.temperature) {
         const char* role = grids.emission ? "emission" : "temperature";
-        vs.field.emplace(DensityVolume::fromGrid(field, memoryLabel(field, role), policy));
+        vs.fieldIsDensity = !b.fromLevelSet && field == grids.density;
+        vs.field.emplace(vs.fieldIsDensity ? vs.density : DensityVolume::fromGrid(field, memoryLabel(field, role), policy));
         vs.fieldRole = grids.emission ? FieldRole::Emission : FieldRole::Temperature;
     }
     if (grids.color) {
@@ -145,7 +148,7 @@ VolumeScene::finish(const Scene& scene)
     }
     if (b.transform) {
         density.applyWorldTransform(*b.transform);
-        if (field) field->applyWorldTransform(*b.transform);
+        if (field && !fieldIsDensity) field->applyWorldTransform(*b.transform);  // a shared grid moves once
         if (color) {
             auto transform = color->transform().copy();
             transform->postMult(*b.transform);

@@ -37,6 +37,9 @@ struct VolumeScene {
     DensityVolume density;
     std::optional<DensityVolume> field;  ///< the emission or temperature grid
     FieldRole fieldRole = FieldRole::None;
+    /// The field binds the density grid itself (the same grid, not a copy): one density
+    /// sample then gives both terms, and the grid is read and indexed once.
+    bool fieldIsDensity = false;
     openvdb::Vec3SGrid::Ptr color;  ///< the colour grid (same index space), or null
     Medium medium;
     std::optional<TransferFunction> transferFunction;

@@ -144,6 +144,32 @@ TEST(TelescopedKernel, RendersTheProductSumImage)
     compare("chromatic, constant source");
     job.scene.settings.minTransmittance = 0.0;
     compare("chromatic, no early termination");
+    // The density emitting in proportion to itself: its source j / sigma_t is a constant.
+    job.scene.settings.minTransmittance = 1e-6;
+    job.scene.volume.density = "density";
+    job.scene.volume.emission = "density";
+    job.scene.medium.emissionScale = 0.7;
+    job.scene.medium.emissionColor = openvdb::Vec3d(1.0, 0.5, 0.25);
+    compare("chromatic, the density emitting, a constant source");
+    job.scene.medium.sigmaA = openvdb::Vec3d(0.8, 0.0, 1.5);
+    compare("the density emitting where a channel has no extinction");
+    job.scene.medium.sigmaA = openvdb::Vec3d(1.2);
+    job.scene.medium.source = openvdb::Vec3d(0.0);
+    compare("grey, the density emitting");
+}
+
+TEST(TelescopedKernel, TakesOnlySourcesConstantAlongTheRay)
+{
+    RenderJob job;
+    job.scene.volume.file = std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb";
+    job.scene.volume.density = "density";
+    job.scene.volume.emission = "density";
+    job.scene.settings.width = 16;
+    job.scene.settings.height = 12;
+    EXPECT_EQ(render(job).stats.kernel.rfind("optical depth (telescoped)", 0), 0u) << "the density emitting";
+    // The same grid read a second time is another grid: its j / sigma_t is not known constant.
+    job.scene.volume.density = "";
+    EXPECT_EQ(render(job).stats.kernel, "product/sum, scalar") << "an emission grid of its own";
 }
 
 } // namespace simd_render_test
