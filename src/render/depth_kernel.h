@@ -27,8 +27,9 @@ struct DepthKernel {
     static RenderStats run(const KernelContext& c)
     {
         const bool dense = c.denseDensity != nullptr;
-        // SIMD runs need the bricks; a grid read from its leaves takes the scalar stencils.
-        const bool simd = !dense && c.sampler == SamplerKind::Trilinear && c.sumBrickRun && c.densityBricks->copies();
+        // SIMD runs need the bricks' table; a grid read from its leaves takes the scalar stencils.
+        const bool simd = !dense && c.sampler == SamplerKind::Trilinear && c.sumBrickRun &&
+                          c.densityBricks->table().entries != nullptr;
         RenderStats stats;
         if (dense) {
             stats = c.sampler == SamplerKind::Nearest ? runPath<NearestSampler<DenseVoxels>, true>(c)

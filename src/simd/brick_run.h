@@ -1,30 +1,50 @@
 #pragma once
 /// @file brick_run.h
-/// @brief A run of one ray's lattice samples whose trilinear cells all lie in one leaf brick,
-/// as the SIMD kernels take it: plain data, so their translation units (compiled for AVX2 or
-/// AVX-512) include nothing else.
+/// @brief A run of one ray's lattice samples over the leaf bricks, as the SIMD kernels take
+/// it: plain data, so their translation units (compiled for AVX2 or AVX-512) include nothing
+/// else.
 
 #include <cstdint>
 
 namespace zeta {
 
-/// @brief Samples k0 .. k0 + n - 1 of a ray, at p_k = origin + dir * (k + offset) * dt, all with
-/// the lower corner of their cell in the brick's block.
+/// @brief The bricks as the SIMD kernels find them: a dense table over the blocks of the
+/// bricks' bounding box, each entry the number of its block's brick once it is filled, else
+/// negative (no brick, or not filled yet: the caller's scalar stencils fill it).
+struct BrickTable {
+    const std::int32_t* entries;  ///< ((bx - origin.x) dim.y + by - origin.y) dim.z + bz - origin.z
+    const float* bricks;          ///< brick n at bricks + n * 729 (LeafBricks layout, x slowest)
+    int origin[3];                ///< the table's first block, in blocks (index >> 3)
+    int dim[3];                   ///< its size in blocks
+};
+
+/// @brief Samples k0 .. k0 + n - 1 of a ray, at p_k = entry + dir * (k + offset) * dt.
 struct BrickRun {
-    const float* brick;     ///< the block's 9^3 values, x slowest (LeafBricks)
-    double origin[3];       ///< the ray at t = 0, relative to the block's origin (index space)
+    BrickTable table;
+    double entry[3];        ///< the ray at t = 0 (index space)
     double dir[3];          ///< index-space image of the unit world direction
     double dt, offset;      ///< the lattice: world step, offset of the sample in a step
     std::int64_t k0;        ///< first lattice index
     int n;                  ///< samples, >= 1
 };
 
-/// @brief The trilinear densities of @a run's samples summed in order, stopping after the first
-/// sample at which the sum exceeds @a limit; @a taken is the samples summed.
-using SumBrickRun = double (*)(const BrickRun& run, double limit, int& taken);
+/// @brief What a SIMD sum did: the sum of the first @a taken samples' trilinear densities, in
+/// order; it stops after the first sample that takes it past the limit, or (blocked) before
+/// a group of samples one of which reads a block without a filled brick.
+struct BrickRunSum {
+    double sum = 0.0;
+    int taken = 0;
+    bool blocked = false;
+};
+
+/// The SIMD sum of a run; @a limit bounds the sum.
+using SumBrickRun = BrickRunSum (*)(const BrickRun& run, double limit);
+
+/// The samples a SIMD sum takes at once at most, past which a blocked group ends.
+constexpr int kMaxBrickRunLanes = 8;
 
 /// The AVX2 (4 lanes) and AVX-512 (8 lanes) forms; call only where the CPU has them (simd_level.h).
-double sumBrickRunAvx2(const BrickRun& run, double limit, int& taken);
-double sumBrickRunAvx512(const BrickRun& run, double limit, int& taken);
+BrickRunSum sumBrickRunAvx2(const BrickRun& run, double limit);
+BrickRunSum sumBrickRunAvx512(const BrickRun& run, double limit);
 
 } // namespace zeta

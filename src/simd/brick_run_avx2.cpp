@@ -10,17 +10,42 @@ namespace {
 
 struct Avx2Lanes {
     using D = __m256d;
+    using I = __m128i;
+    using M = __m128i;  ///< all ones in a set lane
     static constexpr int N = 4;
     static D set1(double v) { return _mm256_set1_pd(v); }
+    static I set1i(int v) { return _mm_set1_epi32(v); }
     static D iota() { return _mm256_setr_pd(0, 1, 2, 3); }
     static D add(D a, D b) { return _mm256_add_pd(a, b); }
     static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
     static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
     static D floor(D a) { return _mm256_floor_pd(a); }
-    static D clamp(D a, D lo, D hi) { return _mm256_min_pd(_mm256_max_pd(a, lo), hi); }
-    static __m128i index(D a) { return _mm256_cvttpd_epi32(a); }
+    static I toInt(D a) { return _mm256_cvttpd_epi32(a); }
+    static I addi(I a, I b) { return _mm_add_epi32(a, b); }
+    static I subi(I a, I b) { return _mm_sub_epi32(a, b); }
+    static I mullo(I a, I b) { return _mm_mullo_epi32(a, b); }
+    static I maxi(I a, I b) { return _mm_max_epi32(a, b); }
+    static I shift3(I a) { return _mm_srai_epi32(a, 3); }
+    static I low3(I a) { return _mm_and_si128(a, _mm_set1_epi32(7)); }
+    static M firstLanes(int m) { return _mm_cmpgt_epi32(_mm_set1_epi32(m), _mm_setr_epi32(0, 1, 2, 3)); }
+    static M andMask(M a, M b) { return _mm_and_si128(a, b); }
+    /// 0 <= a < b, for b >= 0: unsigned, by flipping the sign bits.
+    static M below(I a, I b)
+    {
+        const I sign = _mm_set1_epi32(int(0x80000000u));
+        return _mm_cmpgt_epi32(_mm_xor_si128(b, sign), _mm_xor_si128(a, sign));
+    }
+    /// table[at] where @a mask is set, -1 elsewhere.
+    static I gatherInt(const int* table, I at, M mask)
+    {
+        return _mm_mask_i32gather_epi32(_mm_set1_epi32(-1), table, at, mask, 4);
+    }
+    static bool allNonNegative(I a, M mask)
+    {
+        return _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(mask, _mm_cmpgt_epi32(_mm_setzero_si128(), a)))) == 0;
+    }
     /// The floats at base[at] and base[at + 1] of each lane, as doubles.
-    static void gatherPair(const float* base, __m128i at, D& first, D& second)
+    static void gatherPair(const float* base, I at, D& first, D& second)
     {
         const __m256 pairs = _mm256_castpd_ps(_mm256_i32gather_pd(reinterpret_cast<const double*>(base), at, 4));
         const __m256 split = _mm256_permutevar8x32_ps(pairs, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
@@ -29,7 +54,7 @@ struct Avx2Lanes {
     }
     /// a + (b - a) * f, as trilinearBlend forms it.
     static D lerp(D a, D b, D f) { return _mm256_fmadd_pd(_mm256_sub_pd(b, a), f, a); }
-    static D firstLanes(D a, int m)
+    static D zeroPast(D a, int m)
     {
         return _mm256_and_pd(a, _mm256_cmp_pd(iota(), _mm256_set1_pd(double(m)), _CMP_LT_OQ));
     }
@@ -43,10 +68,10 @@ struct Avx2Lanes {
 
 } // namespace
 
-double
-sumBrickRunAvx2(const BrickRun& run, double limit, int& taken)
+BrickRunSum
+sumBrickRunAvx2(const BrickRun& run, double limit)
 {
-    return sumBrickRunLanes<Avx2Lanes>(run, limit, taken);
+    return sumBrickRunLanes<Avx2Lanes>(run, limit);
 }
 
 } // namespace zeta

@@ -64,6 +64,25 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::MaskTree* 
     mValues.reset(new float[mOrigins.size() * std::size_t(kBrickVoxels)]);
     mState = std::make_unique<std::atomic<std::uint8_t>[]>(mOrigins.size());
     for (std::size_t n = 0; n < mOrigins.size(); ++n) mState[n].store(kEmpty, std::memory_order_relaxed);
+    makeTable();
+}
+
+void
+LeafBricks::makeTable()
+{
+    if (mOrigins.empty()) return;
+    openvdb::CoordBBox blocks;
+    for (const openvdb::Coord& o : mOrigins) blocks.expand(openvdb::Coord(o.x() >> 3, o.y() >> 3, o.z() >> 3));
+    const openvdb::Coord dim = blocks.dim();
+    const std::size_t entries = std::size_t(dim.x()) * std::size_t(dim.y()) * std::size_t(dim.z());
+    if (entries > kMaxTableEntries) return;
+    for (int a = 0; a < 3; ++a) {
+        mTableOrigin[a] = blocks.min()[a];
+        mTableDim[a] = dim[a];
+    }
+    mTableEntries = entries;
+    mTable = std::make_unique<std::atomic<std::int32_t>[]>(entries);
+    for (std::size_t e = 0; e < entries; ++e) mTable[e].store(-1, std::memory_order_relaxed);
 }
 
 std::int32_t

@@ -4,6 +4,7 @@
 /// one contiguous brick instead of eight tree lookups.
 
 #include "core/hot_inline.h"
+#include "simd/brick_run.h"
 
 #include <openvdb/openvdb.h>
 
@@ -82,6 +83,7 @@ public:
             fill(tree, mOrigins[std::size_t(n)], b);
             mFilled.fetch_add(1, std::memory_order_relaxed);
             state.store(kFilled, std::memory_order_release);
+            if (mTable) mTable[tableSlot(mOrigins[std::size_t(n)])].store(n, std::memory_order_release);
             return b;
         }
         return nullptr;
@@ -95,8 +97,23 @@ public:
     std::size_t memoryBytes() const
     {
         return filledCount() * kBrickVoxels * sizeof(float) + mIndex.memUsage() +
-               mOrigins.capacity() * (sizeof(openvdb::Coord) + 1);
+               mOrigins.capacity() * (sizeof(openvdb::Coord) + 1) + mTableEntries * sizeof(std::int32_t);
     }
+
+    /// @brief The filled bricks as the SIMD sums read them (entries null where the bricks'
+    /// bounding box holds more than kMaxTableEntries blocks, or none are made).
+    BrickTable table() const
+    {
+        static_assert(sizeof(std::atomic<std::int32_t>) == sizeof(std::int32_t) &&
+                      std::atomic<std::int32_t>::is_always_lock_free);
+        // Why plain loads of atomics suffice there: an entry is stored (release) once its brick
+        // is filled, and x86 orders the loads that find it before those that read the brick.
+        return BrickTable{reinterpret_cast<const std::int32_t*>(mTable.get()), mValues.get(),
+                          {mTableOrigin[0], mTableOrigin[1], mTableOrigin[2]},
+                          {mTableDim[0], mTableDim[1], mTableDim[2]}};
+    }
+    /// The most blocks the table may span (16 MiB of entries): a small grid's box.
+    static constexpr std::size_t kMaxTableEntries = std::size_t(1) << 22;
 
     /// Offset in a brick of the voxel at local coordinates (x, y, z), each in [0, 8].
     static constexpr int offset(int x, int y, int z) { return x * kStrideX + y * kStrideY + z; }
@@ -105,6 +122,15 @@ private:
     static constexpr std::uint8_t kEmpty = 0, kFilling = 1, kFilled = 2;
 
     std::int32_t uniformCode(float value);
+    void makeTable();
+    /// The table entry of the block at @a origin.
+    std::size_t tableSlot(const openvdb::Coord& origin) const
+    {
+        return (std::size_t((origin.x() >> 3) - mTableOrigin[0]) * std::size_t(mTableDim[1]) +
+                std::size_t((origin.y() >> 3) - mTableOrigin[1])) *
+                   std::size_t(mTableDim[2]) +
+               std::size_t((origin.z() >> 3) - mTableOrigin[2]);
+    }
     void markTiles();
     /// Copy the brick of the block at @a origin from the tree.
     static void fill(openvdb::tree::ValueAccessor<const openvdb::FloatTree>& acc, const openvdb::Coord& origin,
@@ -118,6 +144,10 @@ private:
     std::unique_ptr<std::atomic<std::uint8_t>[]> mState;  ///< kEmpty, kFilling or kFilled
     mutable std::atomic<std::size_t> mFilled{0};
     std::vector<float> mUniformValues;
+    /// Block -> brick number once filled, else -1 (table()).
+    std::unique_ptr<std::atomic<std::int32_t>[]> mTable;
+    int mTableOrigin[3] = {}, mTableDim[3] = {};
+    std::size_t mTableEntries = 0;
 };
 
 /// @brief The voxel source samplers take on the sparse path: stencils from the bricks, or

@@ -92,7 +92,7 @@ protected:
         if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
         grid = randomBlock();
         bricks = std::make_unique<LeafBricks>(grid->tree());
-        ASSERT_TRUE(bricks->copies());
+        ASSERT_NE(bricks->table().entries, nullptr);
     }
     /// The lattice of the ray from @a entry along @a dir (normalized here) for @a length.
     static RayLattice lattice(const openvdb::Vec3d& entry, openvdb::Vec3d dir, double length, double dt = 0.5,
