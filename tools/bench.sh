@@ -310,10 +310,13 @@ bench_vdb_render_model() {
 }
 
 bench_ea() {
-  local size smoke=$assets/smoke1.vdb lit=assets/scenes/smoke_lit.json
+  local size smoke=$assets/smoke1.vdb lit=assets/scenes/smoke_lit.json emit=assets/scenes/smoke_emission.json
   size=$(res 640 480)
   local z=("$zeta" render)
   add_case ea_sparse zeta "${z[@]}" "$smoke" -o "$work/img/ea_sparse.exr" --res "$size" --stats
+  add_case ea_scalar zeta "${z[@]}" "$smoke" -o "$work/img/ea_scalar.exr" --res "$size" --simd off --stats
+  add_case em_sparse zeta "${z[@]}" "$emit" -o "$work/img/em_sparse.exr" --res "$size" --stats
+  add_case em_scalar zeta "${z[@]}" "$emit" -o "$work/img/em_scalar.exr" --res "$size" --simd off --stats
   add_case ea_dense zeta "${z[@]}" "$smoke" -o "$work/img/ea_dense.exr" --res "$size" --dense --stats
   add_case ab_sparse zeta "${z[@]}" "$smoke" -o "$work/img/ab_sparse.exr" --res "$size" --emission 0,0,0 --stats
   add_case ab_dense zeta "${z[@]}" "$smoke" -o "$work/img/ab_dense.exr" --res "$size" --emission 0,0,0 --dense --stats
@@ -325,8 +328,11 @@ bench_ea() {
   add_case lit_exact_same zeta "${z[@]}" "$lit" -o "$work/img/lit_exact_same.exr" --res "$size" --shadow-step 0.5 --stats
   add_case lit_map_same zeta "${z[@]}" "$lit" -o "$work/img/lit_map_same.exr" --res "$size" --shadow-step 0.5 \
     --shadows map --stats
-  run_group "$runs" ea_sparse ea_dense ab_sparse ab_dense lit_exact lit_cache lit_map lit_exact_same lit_map_same
+  run_group "$runs" ea_sparse ea_scalar ea_dense ab_sparse ab_dense em_sparse em_scalar lit_exact lit_cache lit_map \
+    lit_exact_same lit_map_same
   check ea_dense agree ea_sparse ea_dense
+  check ea_scalar agree ea_sparse ea_scalar
+  check em_scalar agree em_sparse em_scalar
   check ab_dense agree ab_sparse ab_dense
   check lit_cache error lit_cache lit_exact
   check lit_map error lit_map lit_exact
@@ -336,9 +342,14 @@ bench_ea() {
   section "$s" "zeta's own model on smoke1.vdb (\`zeta render FILE --res $size\`: absorption 1 per world unit, source 1, step 0.5 voxel, trilinear), sparse (the leaf spans) against \`--dense\` (every sample through a dense copy); the two images must agree to $tolerance."
   row "$s" "smoke1.vdb $size" "emission–absorption" "zeta sparse" ea_sparse ea_dense ea_dense
   row "$s" "smoke1.vdb $size" "emission–absorption" "zeta --dense" ea_dense
+  row "$s" "smoke1.vdb $size" "emission–absorption" "zeta --simd off" ea_scalar "" ea_scalar
+  row "$s" "smoke_emission.json $size" "emission from the density grid" "zeta sparse" em_sparse em_scalar em_scalar
+  row "$s" "smoke_emission.json $size" "emission from the density grid" "zeta --simd off" em_scalar
   row "$s" "smoke1.vdb $size" "absorption only (\`--emission 0,0,0\`)" "zeta sparse" ab_sparse ab_dense ab_dense
   row "$s" "smoke1.vdb $size" "absorption only (\`--emission 0,0,0\`)" "zeta --dense" ab_dense
   target "emission–absorption, trilinear, smoke1 $size: primary samples/s per core" rate ea_sparse "" ">=" 100 "M/s" ea_dense
+  target "emission from a source grid (volume.emission = density), trilinear, smoke1 $size: primary samples/s per core" \
+    rate em_sparse "" ">=" 100 "M/s" em_scalar
 
   section effects "\`assets/smoke1.vdb\` (the lit scene \`assets/scenes/smoke_lit.json\` renders it too) at $size, step 0.5 voxel, shadow step 1 voxel; medians of the runs above (the lit scene's shadow-cache error: see \"Lit smoke\")."
   printf '%s\t%s\n' "\`smoke1.vdb --emission 0,0,0\`" ab_sparse "\`smoke1.vdb\`" ea_sparse \

@@ -1,6 +1,7 @@
 /// @file micro_benchmarks.cpp
 /// @brief Google Benchmark micro-benchmarks of the inner pieces: the span walk, the density
-/// samplers and the opacity table. Not tests: tools/bench.sh runs them.
+/// samplers, the telescoped density sums (scalar and SIMD) and the opacity table. Not tests:
+/// tools/bench.sh runs them.
 ///
 ///   build/bench/zeta_micro_bench [--benchmark_filter=REGEX]
 ///
@@ -10,8 +11,11 @@
 #include "core/convention.h"
 #include "core/ray_box.h"
 #include "integrate/optical_table.h"
+#include "integrate/depth_march.h"
 #include "integrate/quadrature.h"
+#include "simd/simd_level.h"
 #include "support/tree_voxels.h"
+#include "vdb/brick_run_sampler.h"
 #include "vdb/dense_grid.h"
 #include "vdb/density_volume.h"
 #include "vdb/leaf_bricks.h"
@@ -20,9 +24,11 @@
 #include "vdb/span_walker.h"
 
 #include <benchmark/benchmark.h>
+#include <x86intrin.h>
 #include <openvdb/tools/Interpolation.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -57,7 +63,7 @@ struct Fixture {
             std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb", "", zeta::BadVoxelPolicy::Refuse));
         const openvdb::FloatGrid& grid = volume->grid();
         topology = std::make_unique<zeta::SpanTopology>(grid, zeta::SamplerKind::Trilinear);
-        bricks = std::make_unique<zeta::LeafBricks>(grid.tree());
+        bricks = std::make_unique<zeta::LeafBricks>(grid.tree(), &topology->mask().tree());
         openvdb::CoordBBox box = volume->valueVoxels();
         box.expand(2);
         dense = std::make_unique<zeta::DenseGrid>(grid, box);
@@ -165,6 +171,72 @@ BM_Sampler_Dense(benchmark::State& state)
     sampleRays(state, [&](const Vec3d& p) { return s(p); });
 }
 BENCHMARK(BM_Sampler_Dense)->Unit(benchmark::kMillisecond);
+
+/// @brief The telescoped march's density sums (depth_march.h's sumSamples) over the lattice
+/// samples, at half a voxel, that each ray's spans hold (as integrateDepth takes them), with
+/// @a sampler; counts samples per second and TSC cycles per sample (the time-stamp counter
+/// ticks at the CPU's nominal rate). The spans' walk is outside the count (BM_SpanWalk).
+template <typename SamplerT>
+void
+sumRays(benchmark::State& state, SamplerT& sampler)
+{
+    Fixture& f = Fixture::get();
+    // The runs of samples the spans hold, found once.
+    struct Run {
+        zeta::RayLattice ray;
+        std::int64_t k0, k1;
+    };
+    std::vector<Run> runs;
+    zeta::SpanWalker walker(*f.topology);
+    for (const BoxRay& r : f.rays) {
+        const zeta::RayLattice ray{r.entry, r.dir, r.length, Fixture::kStepVoxels, 0.5};
+        walker.start(ray.entry, ray.dir, ray.length);
+        std::int64_t next = 0;
+        while (auto span = walker.next()) {
+            const auto [k0, k1] = ray.samplesIn(*span, next, ray.fullSteps());
+            if (k1 > k0) runs.push_back(Run{ray, k0, k1});
+            next = k1;
+        }
+    }
+    std::int64_t samples = 0;
+    double sum = 0.0;
+    std::uint64_t ticks = 0;
+    for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
+        for (const Run& run : runs) {
+            std::int64_t taken = 0;
+            sum += zeta::sumSamples(sampler, run.ray, run.k0, run.k1, std::numeric_limits<double>::infinity(), taken);
+            samples += taken;
+        }
+        ticks += __rdtsc() - t0;
+    }
+    benchmark::DoNotOptimize(sum);
+    state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
+    state.counters["cycles/sample"] = double(ticks) / double(samples);
+}
+
+/// The scalar stencils of the bricks, one sample at a time (--simd off).
+void
+BM_SumSamples_Scalar(benchmark::State& state)
+{
+    zeta::TrilinearSampler<zeta::BrickVoxels> s{zeta::BrickVoxels(*Fixture::get().bricks)};
+    sumRays(state, s);
+}
+BENCHMARK(BM_SumSamples_Scalar)->Unit(benchmark::kMillisecond);
+
+/// The same sums in SIMD lanes (BrickRunSampler), where the CPU has the form.
+void
+BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
+{
+    if (!zeta::simdSupported(form)) {
+        state.SkipWithError("this CPU lacks the instructions");
+        return;
+    }
+    zeta::BrickRunSampler s(*Fixture::get().bricks, zeta::sumBrickRunFor(form));
+    sumRays(state, s);
+}
+BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
 
 /// Per-step opacities 1 - zeta for depths spread over the table's range.
 template <typename OpacityF>

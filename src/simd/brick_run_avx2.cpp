@@ -44,10 +44,20 @@ struct Avx2Lanes {
     {
         return _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(mask, _mm_cmpgt_epi32(_mm_setzero_si128(), a)))) == 0;
     }
-    /// The floats at base[at] and base[at + 1] of each lane, as doubles.
+    /// @brief The floats at base[at] and base[at + 1] of each lane, as doubles.
+    /// @details Why one 8-byte load a lane and not vgatherdpd: on this project's AMD EPYC the
+    /// gathers measured 14.0 (AVX-512) and 16.4 (AVX2) TSC cycles a sample, the loads 12.5 and
+    /// 14.7 (BM_SumSamples_Simd); the brick numbers' gather stays (its loads measured 16.1).
     static void gatherPair(const float* base, I at, D& first, D& second)
     {
-        const __m256 pairs = _mm256_castpd_ps(_mm256_i32gather_pd(reinterpret_cast<const double*>(base), at, 4));
+        alignas(16) int lane[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lane), at);
+        auto pair = [&](int l) {
+            double v;
+            __builtin_memcpy(&v, base + lane[l], sizeof v);
+            return v;
+        };
+        const __m256 pairs = _mm256_castpd_ps(_mm256_setr_pd(pair(0), pair(1), pair(2), pair(3)));
         const __m256 split = _mm256_permutevar8x32_ps(pairs, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
         first = _mm256_cvtps_pd(_mm256_castps256_ps128(split));
         second = _mm256_cvtps_pd(_mm256_extractf128_ps(split, 1));

@@ -37,10 +37,21 @@ struct Avx512Lanes {
         return _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(-1), mask, at, table, 4);
     }
     static bool allNonNegative(I a, M mask) { return _mm256_mask_cmplt_epi32_mask(mask, a, _mm256_setzero_si256()) == 0; }
-    /// The floats at base[at] and base[at + 1] of each lane, as doubles.
+    /// @brief The floats at base[at] and base[at + 1] of each lane, as doubles.
+    /// @details Why one 8-byte load a lane and not vgatherdpd: on this project's AMD EPYC the
+    /// gathers measured 14.0 (AVX-512) and 16.4 (AVX2) TSC cycles a sample, the loads 12.5 and
+    /// 14.7 (BM_SumSamples_Simd); the brick numbers' gather stays (its loads measured 16.1).
     static void gatherPair(const float* base, I at, D& first, D& second)
     {
-        const __m512 pairs = _mm512_castpd_ps(_mm512_i32gather_pd(at, base, 4));
+        alignas(32) int lane[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(lane), at);
+        auto pair = [&](int l) {
+            double v;
+            __builtin_memcpy(&v, base + lane[l], sizeof v);
+            return v;
+        };
+        const __m512 pairs =
+            _mm512_castpd_ps(_mm512_setr_pd(pair(0), pair(1), pair(2), pair(3), pair(4), pair(5), pair(6), pair(7)));
         const __m512 split =
             _mm512_permutexvar_ps(_mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15), pairs);
         first = _mm512_cvtps_pd(_mm512_castps512_ps256(split));

@@ -146,5 +146,18 @@ TEST_F(BrickRuns, GrazingRaysCrossBlocksInRunsOfOneSample)
                            "grazing a face");
 }
 
+TEST(BrickRunsOfDenormals, DenormalVoxelValuesCount)
+{
+    // Why no denormals-are-zero in the render threads (MXCSR DAZ): it would read these 1e-40f
+    // voxels as 0 in the lanes' conversions, and HardCases.DenormalVoxelValuesStillAttenuate
+    // needs them to attenuate. Each form must sum them as the scalar stencils do.
+    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    auto grid = test::voxelBox(openvdb::CoordBBox({-20, -20, -20}, {19, 19, 19}), 1e-40f);
+    const LeafBricks bricks(grid->tree());
+    ASSERT_NE(bricks.table().entries, nullptr);
+    const RayLattice ray{openvdb::Vec3d(-18.3, 0.4, -1.1), openvdb::Vec3d(1, 0.2, 0.1).unitSafe(), 30.0, 0.5, 0.5};
+    expectFormsMatchScalar(bricks, ray, "denormal voxels");
+}
+
 } // namespace brick_run_test
 } // namespace zeta
