@@ -377,7 +377,7 @@ bench_threads() {
   section "$s" "smoke1.vdb, emission–absorption, $size; the image must be bit-identical for any thread count. Samples/s/core divides by the threads, so equal values mean perfect scaling."
   row "$s" "smoke1.vdb $size" "emission–absorption" "zeta --threads 1" threads1
   row "$s" "smoke1.vdb $size" "emission–absorption" "zeta --threads 2" threads2 threads1 threads
-  target "thread scaling, smoke1 $size EA: 2 threads against 1" ratio threads2 threads1 ">=" 1.8 x threads
+  target "thread scaling, smoke1 $size EA: 2 threads against 1" ratio threads2 threads1 ">=" 1.9 x threads
 }
 
 # sparse_dense KEY LABEL FILE: zeta EA sparse against --dense on one volume, alternated.

@@ -441,8 +441,8 @@ def main(work, out_path):
         emit("")
         emit("`build/bench/micro/zeta_micro_bench` (Google Benchmark; `cmake --build build --target zeta_micro_bench`): "
              "the span walk, the trilinear samplers (OpenVDB's `BoxSampler` through an accessor, zeta's eight "
-             "accessor lookups, the leaf bricks, the dense array) and the opacity table against `expm1`, on "
-             "`assets/smoke1.vdb` along 4096 fixed rays, one thread.")
+             "accessor lookups, the leaf bricks, the dense array), the telescoped march's density sums over the spans' samples (scalar stencils and each SIMD form) and the opacity table against `expm1`, on "
+             "`assets/smoke1.vdb` along 4096 fixed rays, one thread; cycles are the time-stamp counter's (nominal rate).")
         emit("")
         emit("```")
         emit(micro.rstrip())

@@ -6,7 +6,8 @@
 ///   build/bench/zeta_micro_bench [--benchmark_filter=REGEX]
 ///
 /// Every case reads assets/smoke1.vdb (ZETA_REPO_ASSETS) along the same pseudo-random rays
-/// through its box, so the rates compare.
+/// through its box, so the rates compare. Cycles are the time-stamp counter's (__rdtsc), which
+/// ticks at the CPU's nominal rate whatever its clock: they compare within one machine.
 
 #include "core/convention.h"
 #include "core/ray_box.h"
@@ -99,7 +100,9 @@ BM_SpanWalk(benchmark::State& state)
     zeta::SpanWalker walker(*f.topology);
     std::int64_t spans = 0;
     double length = 0.0;
+    std::uint64_t ticks = 0;
     for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
         for (const BoxRay& r : f.rays) {
             walker.start(r.entry, r.dir, r.length);
             while (auto s = walker.next()) {
@@ -107,8 +110,10 @@ BM_SpanWalk(benchmark::State& state)
                 length += s->t1 - s->t0;
             }
         }
+        ticks += __rdtsc() - t0;
     }
     benchmark::DoNotOptimize(length);
+    state.counters["cycles/ray"] = double(ticks) / (double(state.iterations()) * double(f.rays.size()));
     state.counters["spans/s"] = benchmark::Counter(double(spans), benchmark::Counter::kIsRate);
     state.counters["rays/s"] = benchmark::Counter(double(state.iterations()) * f.rays.size(),
                                                   benchmark::Counter::kIsRate);
@@ -123,7 +128,9 @@ sampleRays(benchmark::State& state, SampleF&& sample)
     Fixture& f = Fixture::get();
     std::int64_t samples = 0;
     double sum = 0.0;
+    std::uint64_t ticks = 0;
     for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
         for (const BoxRay& r : f.rays) {
             const double dt = Fixture::kStepVoxels;
             for (double t = 0.5 * dt; t < r.length; t += dt) {
@@ -131,9 +138,11 @@ sampleRays(benchmark::State& state, SampleF&& sample)
                 ++samples;
             }
         }
+        ticks += __rdtsc() - t0;
     }
     benchmark::DoNotOptimize(sum);
     state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
+    state.counters["cycles/sample"] = double(ticks) / double(samples);
 }
 
 /// OpenVDB's BoxSampler through a ValueAccessor: the generic path vdb_render takes.
@@ -249,10 +258,14 @@ opacities(benchmark::State& state, OpacityF&& opacity)
     std::uniform_real_distribution<double> u(0.0, 0.6);
     for (double& v : x) v = u(rng);
     double sum = 0.0;
+    std::uint64_t ticks = 0;
     for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
         for (double v : x) sum += opacity(v);
+        ticks += __rdtsc() - t0;
     }
     benchmark::DoNotOptimize(sum);
+    state.counters["cycles/lookup"] = double(ticks) / (double(state.iterations()) * kDepths);
     state.counters["lookups/s"] = benchmark::Counter(double(state.iterations()) * kDepths, benchmark::Counter::kIsRate);
 }
 

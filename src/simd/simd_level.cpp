@@ -23,6 +23,13 @@ SimdMode
 resolveSimd(SimdMode mode)
 {
     if (mode == SimdMode::Auto) {
+#if defined(__SANITIZE_THREAD__)
+        // Why scalar under ThreadSanitizer: a lane finds a brick another thread filled through
+        // the table's entry, stored with release and read by a gather that TSan does not see,
+        // so it would report the brick's values as a race. x86 orders those loads; the scalar
+        // path (acquire loads) is what TSan can check.
+        return SimdMode::Off;
+#endif
         if (simdSupported(SimdMode::Avx512)) return SimdMode::Avx512;
         return simdSupported(SimdMode::Avx2) ? SimdMode::Avx2 : SimdMode::Off;
     }
