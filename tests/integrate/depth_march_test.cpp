@@ -19,21 +19,6 @@ namespace depth_march_test {
 /// so per step over at most ~10^3 steps.
 constexpr double kProductTolerance = 1e-12;
 
-/// A span source over a fixed list (a stand-in for the sparse SpanWalker).
-class ListSpans {
-public:
-    explicit ListSpans(std::vector<Span> spans) : mSpans(std::move(spans)) {}
-    std::optional<Span> next()
-    {
-        if (mNext == mSpans.size()) return std::nullopt;
-        return mSpans[mNext++];
-    }
-
-private:
-    std::vector<Span> mSpans;
-    std::size_t mNext = 0;
-};
-
 /// A smooth, non-negative density with structure along the ray.
 double
 wavyDensity(const openvdb::Vec3d& p)

@@ -47,21 +47,6 @@ forEachRuleAndZeta(F&& f)
     f(MaxRule{}, table, "max/table");
 }
 
-/// A span source over a fixed list (a stand-in for the sparse SpanWalker).
-class ListSpans {
-public:
-    explicit ListSpans(std::vector<Span> spans) : mSpans(std::move(spans)) {}
-    std::optional<Span> next()
-    {
-        if (mNext == mSpans.size()) return std::nullopt;
-        return mSpans[mNext++];
-    }
-
-private:
-    std::vector<Span> mSpans;
-    std::size_t mNext = 0;
-};
-
 /// A ray that is not axis-aligned and whose index space is not world space.
 RayLattice
 makeRay(double length, double dt)

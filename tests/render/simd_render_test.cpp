@@ -2,6 +2,7 @@
 /// bundled scene and every real file; the telescoped kernel renders the product/sum's.
 
 #include "simd/simd_level.h"
+#include "support/simd_forms.h"
 #include "support/test_volumes.h"
 #include "zeta/image_difference.h"
 #include "zeta/render_job.h"
@@ -21,15 +22,6 @@ constexpr double kSimdTolerance = 1e-6;
 /// Between the telescoped kernel and the product/sum with the exact zeta: float rounding.
 constexpr double kTelescopedTolerance = 1e-6;
 
-std::vector<SimdMode>
-formsOfThisCpu()
-{
-    std::vector<SimdMode> forms;
-    for (const SimdMode m : {SimdMode::Avx2, SimdMode::Avx512}) {
-        if (simdSupported(m)) forms.push_back(m);
-    }
-    return forms;
-}
 
 /// The scene files under assets/scenes/, rendered small.
 std::vector<std::string>
@@ -50,7 +42,7 @@ expectFormsMatchScalar(RenderJob job, const std::string& what)
     job.scene.settings.simd = SimdMode::Off;
     const RenderOutput scalar = render(job);
     EXPECT_GT(channelMean(scalar.image, 3), 1e-4) << what << " renders empty";
-    for (const SimdMode form : formsOfThisCpu()) {
+    for (const SimdMode form : test::simdFormsOfThisCpu()) {
         job.scene.settings.simd = form;
         const RenderOutput simd = render(job);
         const auto d = compareImages(simd.image, scalar.image);
@@ -61,7 +53,7 @@ expectFormsMatchScalar(RenderJob job, const std::string& what)
 
 TEST(SimdRender, EveryFormRendersTheScalarImageOfEveryBundledScene)
 {
-    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
     const std::vector<std::string> scenes = bundledScenes();
     ASSERT_GE(scenes.size(), 4u);
     for (const std::string& path : scenes) {
@@ -81,7 +73,7 @@ class SimdRealFile : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SimdRealFile, EveryFormRendersTheScalarImage)
 {
-    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
     const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
     RenderJob job;
@@ -102,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(SharedAssets, SimdRealFile,
 
 TEST(SimdRender, TheWidestFormRunsTheTelescopedKernelOnSmoke)
 {
-    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
     RenderJob job;
     job.scene.volume.file = std::string(ZETA_REPO_ASSETS) + "/smoke1.vdb";
     job.scene.settings.width = 32;

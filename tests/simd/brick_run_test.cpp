@@ -3,6 +3,7 @@
 
 #include "integrate/depth_march.h"
 #include "simd/simd_level.h"
+#include "support/simd_forms.h"
 #include "support/test_volumes.h"
 #include "vdb/brick_run_sampler.h"
 
@@ -21,16 +22,6 @@ namespace brick_run_test {
 /// order, so a few ulps of the sum.
 constexpr double kSumTolerance = 1e-13;
 
-/// The SIMD forms this CPU runs.
-std::vector<SimdMode>
-formsOfThisCpu()
-{
-    std::vector<SimdMode> forms;
-    for (const SimdMode m : {SimdMode::Avx2, SimdMode::Avx512}) {
-        if (simdSupported(m)) forms.push_back(m);
-    }
-    return forms;
-}
 
 /// A block of random values, 40^3 voxels from index -20: bricks on every side of the origin.
 openvdb::FloatGrid::Ptr
@@ -62,7 +53,7 @@ expectFormsMatchScalar(const LeafBricks& bricks, const RayLattice& ray, const st
     std::int64_t scalarTaken = 0;
     const double total = scalarSum(scalar, ray, K, std::numeric_limits<double>::infinity(), scalarTaken);
     ASSERT_GT(total, 0.0) << what;
-    for (const SimdMode form : formsOfThisCpu()) {
+    for (const SimdMode form : test::simdFormsOfThisCpu()) {
         BrickRunSampler simd(bricks, sumBrickRunFor(form));
         const std::string name = what + " (" + std::string(nameOf(form)) + ")";
         std::int64_t taken = 0;
@@ -89,7 +80,7 @@ class BrickRuns : public ::testing::Test {
 protected:
     void SetUp() override
     {
-        if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+        if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
         grid = randomBlock();
         bricks = std::make_unique<LeafBricks>(grid->tree());
         ASSERT_NE(bricks->table().entries, nullptr);
@@ -151,7 +142,7 @@ TEST(BrickRunsOfDenormals, DenormalVoxelValuesCount)
     // Why no denormals-are-zero in the render threads (MXCSR DAZ): it would read these 1e-40f
     // voxels as 0 in the lanes' conversions, and HardCases.DenormalVoxelValuesStillAttenuate
     // needs them to attenuate. Each form must sum them as the scalar stencils do.
-    if (formsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
     auto grid = test::voxelBox(openvdb::CoordBBox({-20, -20, -20}, {19, 19, 19}), 1e-40f);
     const LeafBricks bricks(grid->tree());
     ASSERT_NE(bricks.table().entries, nullptr);

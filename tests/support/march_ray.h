@@ -1,11 +1,30 @@
 #pragma once
 /// @file march_ray.h
 /// @brief The tests' march of one ray through a density callable: integrateRay() over an
-/// emission-absorption medium, without a kernel around it.
+/// emission-absorption medium, without a kernel around it, and a span source over a list.
 
 #include "integrate/ray_march.h"
 
+#include <optional>
+#include <utility>
+#include <vector>
+
 namespace zeta {
+
+/// A span source over a fixed list (a stand-in for the sparse SpanWalker).
+class ListSpans {
+public:
+    explicit ListSpans(std::vector<Span> spans) : mSpans(std::move(spans)) {}
+    std::optional<Span> next()
+    {
+        if (mNext == mSpans.size()) return std::nullopt;
+        return mSpans[mNext++];
+    }
+
+private:
+    std::vector<Span> mSpans;
+    std::size_t mNext = 0;
+};
 
 /// @brief A grey medium with a constant source: sigma_t = sigmaPerValue * density(p).
 template <typename DensityF>
