@@ -177,6 +177,12 @@ def test_a_choice_is_read_from_the_one_option_table():
         zeta.render(grid, shadows="maps")
     with pytest.raises(zeta.InputError, match="shadows: map is not a mode of model='vdb_render'"):
         zeta.render(grid, model="vdb_render", shadows="map")
+    with pytest.raises(zeta.InputError, match="simd: neon is not one of auto, off, avx2 or avx512"):
+        zeta.render(grid, simd="neon")
+    # The scalar path and the widest SIMD form render the same image (to 1e-6; identical here).
+    scalar = zeta.render(grid, res=(16, 12), simd="off")["image"]
+    widest = zeta.render(grid, res=(16, 12), simd="auto")["image"]
+    assert np.max(np.abs(scalar - widest)) <= 1e-6 and np.max(scalar[..., 3]) > 0.1
 
 
 def test_fov_with_ortho_is_refused_as_on_the_command_line():
