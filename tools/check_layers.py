@@ -13,7 +13,7 @@ import sys
 # What each folder of src/ may include, besides itself; "zeta" is the public API (include/zeta).
 ALLOWED = {
     "core": {"zeta"},
-    "simd": {"zeta"},
+    "simd": {"core", "zeta"},
     "vdb": {"core", "simd", "zeta"},
     "generate": {"core", "zeta"},
     "integrate": {"core", "zeta"},

@@ -2,15 +2,9 @@
 /// @file parallel_for.h
 /// @brief tbb::parallel_for, with the ordering it guarantees made visible to ThreadSanitizer.
 
-#include <tbb/parallel_for.h>
+#include "core/thread_sanitizer.h"
 
-#if defined(__SANITIZE_THREAD__)
-#define ZETA_THREAD_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer)
-#define ZETA_THREAD_SANITIZER 1
-#endif
-#endif
+#include <tbb/parallel_for.h>
 
 #ifdef ZETA_THREAD_SANITIZER
 extern "C" void __tsan_acquire(void* addr);

@@ -1,5 +1,7 @@
 #include "simd/simd_level.h"
 
+#include "core/thread_sanitizer.h"
+
 #include <string>
 
 namespace zeta {
@@ -23,7 +25,7 @@ SimdMode
 resolveSimd(SimdMode mode)
 {
     if (mode == SimdMode::Auto) {
-#if defined(__SANITIZE_THREAD__)
+#ifdef ZETA_THREAD_SANITIZER
         // Why scalar under ThreadSanitizer: a lane finds a brick another thread filled through
         // the table's entry, stored with release and read by a gather that TSan does not see,
         // so it would report the brick's values as a race. x86 orders those loads; the scalar
