@@ -76,6 +76,7 @@ struct DepthKernel {
         // The source every step carries: riemann's g = L (1 - zeta) sums to L (1 - T).
         const openvdb::Vec3d L = c.constant.source + c.constant.ambient;
         const openvdb::Vec3d e = c.densityEmitsLinearly ? c.emissionPerDensity : openvdb::Vec3d(0.0);
+        const openvdb::Vec3d sigmaRgb = toRgb(sigma);
         const Worker prototype{sampler<Sampler, Dense>(c),
                                c.topology && !Dense ? std::optional<Walker>(Path::walker(c)) : std::optional<Walker>()};
         tbb::enumerable_thread_specific<Worker> workers(prototype);
@@ -102,9 +103,11 @@ struct DepthKernel {
                     alpha = perChannel(sigma, [&](double sc) { return -std::expm1(-sc * r.D); });
                     D = r.D;
                 }
-                const openvdb::Vec3d sigmaRgb = toRgb(sigma);
+                // Only an emitting density pays for phi: the other sources have e = 0.
                 openvdb::Vec3d emitted(0.0);
-                for (int ch = 0; ch < 3; ++ch) emitted[ch] = e[ch] * D * OpticalTable::phi(sigmaRgb[ch] * D);
+                if (c.densityEmitsLinearly) {
+                    for (int ch = 0; ch < 3; ++ch) emitted[ch] = e[ch] * D * OpticalTable::phi(sigmaRgb[ch] * D);
+                }
                 const openvdb::Vec3d rgb = L * toRgb(alpha) + emitted + c.I0 * toRgb(T);
                 float* px = c.image->pixel(i, j);
                 px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]);

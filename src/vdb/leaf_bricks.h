@@ -170,14 +170,6 @@ public:
         return mNear[0][leafOffset(x, y, z) & mNearMask[0]];
     }
 
-    /// @brief The brick of the block holding voxel @a ijk (LeafBricks layout), or null where
-    /// the block has none: uniform, read from the leaves, or being filled by another thread.
-    ZETA_HOT_INLINE const float* brickOf(const openvdb::Coord& ijk)
-    {
-        locate(ijk);
-        return mBrick;
-    }
-
     /// The eight corners of the trilinear cell [c, c+1): v[dx + 2*dy + 4*dz].
     ZETA_HOT_INLINE void stencil(const openvdb::Coord& c, float v[8])
     {

@@ -52,9 +52,6 @@ public:
         return trilinearBlend(v, p - c.asVec3d());
     }
 
-    /// The voxel source, for samplers that read it in runs (BrickRunSampler).
-    SourceT& source() { return mSource; }
-
 private:
     SourceT mSource;
 };
