@@ -223,6 +223,8 @@ vdbRenderOf(Settings& k, VdbRenderSettings& v)
     std::string shadows(nameOf(ShadowMode::Exact));
     k.take("shadows", shadows);
     v.shadowCache = vdbRenderShadowCache("shadows", "model='vdb_render'", shadows);
+    std::string simd;
+    if (k.take("simd", simd)) v.simd = parseChoice<SimdMode>("simd", simd);
 }
 
 /// The medium and the lights of zeta's model.

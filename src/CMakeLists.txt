@@ -17,8 +17,8 @@ add_library(zeta_lib SHARED
   generate/fractal_cloud.cpp
   integrate/optical_table.cpp
   simd/simd_level.cpp
-  simd/brick_run_avx2.cpp
-  simd/brick_run_avx512.cpp
+  simd/kernels_avx2.cpp
+  simd/kernels_avx512.cpp
   scene/blackbody.cpp
   scene/transfer_function.cpp
   scene/json_reader.cpp
@@ -35,6 +35,7 @@ add_library(zeta_lib SHARED
   render/settings_validation.cpp
   render/renderer.cpp
   render/render_budget.cpp
+  vdb_render/vdb_render_camera.cpp
   vdb_render/vdb_render_model.cpp
   vdb_render/vdb_render_settings.cpp
   accuracy/reference.cpp
@@ -54,9 +55,11 @@ set_source_files_properties(render/kernels_emission_absorption.cpp render/kernel
 # The SIMD kernels, each for its instruction set (simd_level.cpp dispatches at run time, so the
 # library itself stays baseline x86-64). Alone in their units, without the precompiled headers
 # (built for the baseline) or unity batches (which would spread the flags to other files).
-set_source_files_properties(simd/brick_run_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-Wno-maybe-uninitialized")
-set_source_files_properties(simd/brick_run_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512vl;-mavx512dq;-Wno-maybe-uninitialized")
-set_source_files_properties(simd/brick_run_avx2.cpp simd/brick_run_avx512.cpp
+# Why -ffp-contract=off: a multiply and add the scalar code rounds twice (the baseline has no
+# FMA) must round twice here too, so that positions and depths agree bit for bit.
+set_source_files_properties(simd/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
+set_source_files_properties(simd/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512vl;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
+set_source_files_properties(simd/kernels_avx2.cpp simd/kernels_avx512.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON)
 # The version header, generated from project(); installed beside zeta.h.
 configure_file(${PROJECT_SOURCE_DIR}/include/zeta/version.h.in ${PROJECT_BINARY_DIR}/generated/zeta/version.h @ONLY)

@@ -20,7 +20,7 @@ ALLOWED = {
     "scene": {"core", "zeta"},
     "image": {"core", "zeta"},
     "render": {"core", "simd", "vdb", "integrate", "scene", "image", "zeta"},
-    "vdb_render": {"core", "vdb", "render", "image", "zeta"},
+    "vdb_render": {"core", "simd", "vdb", "render", "image", "zeta"},
     "accuracy": {"core", "vdb", "render", "image", "zeta"},
     "api": {"core", "vdb", "render", "vdb_render", "accuracy", "image", "scene", "zeta"},
     "cli": {"zeta"},

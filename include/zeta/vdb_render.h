@@ -57,6 +57,9 @@ struct VdbRenderSettings {
     double farPlane = std::numeric_limits<float>::max();  ///< planar depth, world units
     int width = 1920, height = 1080;
     int threads = 0;  ///< worker threads; 0 = all cores
+    /// The shadow rays' instructions (RenderSettings::simd): Auto takes the widest the CPU
+    /// has; every form gives the scalar image.
+    SimdMode simd = SimdMode::Auto;
     /// Render only these pixels (a farm tile); see RenderSettings::crop.
     std::optional<PixelRect> crop;
 };

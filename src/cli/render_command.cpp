@@ -170,7 +170,7 @@ checkModelOptions(const RenderArgs& a)
     const SceneArgs& sc = a.scene;
     const std::pair<const char*, bool> zetaOnly[] = {
         {"--aov", !a.aov.empty()},           {"--quadrature", !a.quadrature.empty()}, {"--zeta", !a.zeta.empty()},
-        {"--table-size", !a.tableSize.empty()},  {"--shadow-step", !a.shadowStep.empty()}, {"--simd", !a.simd.empty()},
+        {"--table-size", !a.tableSize.empty()},  {"--shadow-step", !a.shadowStep.empty()},
         {"--offset", !a.offset.empty()},     {"--seed", !a.seed.empty()},             {"--jitter", a.jitter},
         {"--dense", a.dense},                {"--reference", a.reference},            {"--estimate-error", a.estimateError},
         {"--tolerance", !a.tolerance.empty()}, {"--sampler", !sc.sampler.empty()},    {"--extinction", !sc.extinction.empty()},
@@ -202,6 +202,7 @@ vdbRenderJob(const RenderArgs& a)
         throw InputError("--shadow-cache-spacing is an option of --shadows cache");
     }
     job.vdbRender.crop = cropOf(a, job.vdbRender.width, job.vdbRender.height);
+    if (!a.simd.empty()) job.vdbRender.simd = parseChoice<SimdMode>("--simd", a.simd);
     VolumeBinding& b = job.scene.volume;
     b.file = a.scene.input;
     b.density = a.scene.grid;

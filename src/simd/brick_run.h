@@ -8,9 +8,14 @@
 
 namespace zeta {
 
+/// Table entry of a block that holds no leaf, no active tile and no brick.
+constexpr std::int32_t kEmptyBlock = -2;
+
 /// @brief The bricks as the SIMD kernels find them: a dense table over the blocks of the
-/// bricks' bounding box, each entry the number of its block's brick once it is filled, else
-/// negative (no brick, or not filled yet: the caller's scalar stencils fill it).
+/// bricks' bounding box, each entry the number of its block's brick once it is filled (a
+/// uniform tile block's: a brick of its one value), else negative: kEmptyBlock, or -1 (not
+/// filled yet, or a tile block whose stencils read its neighbours: the caller's scalar
+/// stencils read it, and fill the brick).
 struct BrickTable {
     const std::int32_t* entries;  ///< ((bx - origin.x) dim.y + by - origin.y) dim.z + bz - origin.z
     const float* bricks;          ///< brick n at bricks + n * 729 (LeafBricks layout, x slowest)

@@ -1,7 +1,8 @@
 #pragma once
 /// @file brick_run_kernel.h
 /// @brief The SIMD sum over a BrickRun, written once over a lanes type (AVX2: 4 doubles,
-/// AVX-512: 8) that brick_run_avx2.cpp and brick_run_avx512.cpp each define.
+/// AVX-512: 8) that lanes_avx2.h and lanes_avx512.h define, for kernels_avx2.cpp and
+/// kernels_avx512.cpp.
 ///
 /// Why an unnamed namespace in a header: each of the two translation units compiles this
 /// template for its own instruction set, and neither copy may be merged with the other's by

@@ -54,4 +54,28 @@ sumBrickRunFor(SimdMode resolved)
     return nullptr;
 }
 
+MarchShadowRays
+marchShadowRaysFor(SimdMode resolved)
+{
+    switch (resolved) {
+    case SimdMode::Avx512: return &marchShadowRaysAvx512;
+    case SimdMode::Avx2: return &marchShadowRaysAvx2;
+    case SimdMode::Auto:
+    case SimdMode::Off: break;
+    }
+    return nullptr;
+}
+
+SampleBoxPoints
+sampleBoxPointsFor(SimdMode resolved)
+{
+    switch (resolved) {
+    case SimdMode::Avx512: return &sampleBoxPointsAvx512;
+    case SimdMode::Avx2: return &sampleBoxPointsAvx2;
+    case SimdMode::Auto:
+    case SimdMode::Off: break;
+    }
+    return nullptr;
+}
+
 } // namespace zeta

@@ -2,7 +2,9 @@
 /// @file simd_level.h
 /// @brief Which SIMD forms this CPU runs, and the kernels of each.
 
+#include "simd/box_samples.h"
 #include "simd/brick_run.h"
+#include "simd/shadow_rays.h"
 #include "zeta/options.h"
 
 namespace zeta {
@@ -16,5 +18,11 @@ SimdMode resolveSimd(SimdMode mode);
 
 /// The brick-run sum of a resolved mode; nullptr for Off (the scalar path).
 SumBrickRun sumBrickRunFor(SimdMode resolved);
+
+/// The shadow-ray march of a resolved mode; nullptr for Off (the scalar path).
+MarchShadowRays marchShadowRaysFor(SimdMode resolved);
+
+/// The BoxSampler values of a resolved mode; nullptr for Off (the scalar path).
+SampleBoxPoints sampleBoxPointsFor(SimdMode resolved);
 
 } // namespace zeta

@@ -1,5 +1,6 @@
 #include "vdb/leaf_bricks.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace zeta {
@@ -61,7 +62,13 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::MaskTree* 
             mOrigins.push_back(leaf->origin());
         }
     }
-    mValues.reset(new float[mOrigins.size() * std::size_t(kBrickVoxels)]);
+    // The uniform values' bricks follow the leaves' (only the table refers to them).
+    mUniformBricks = std::min(mUniformValues.size(), kMaxUniformBricks);
+    mValues.reset(new float[(mOrigins.size() + mUniformBricks) * std::size_t(kBrickVoxels)]);
+    for (std::size_t u = 0; u < mUniformBricks; ++u) {
+        float* b = mValues.get() + (mOrigins.size() + u) * std::size_t(kBrickVoxels);
+        std::fill(b, b + kBrickVoxels, mUniformValues[u]);
+    }
     mState = std::make_unique<std::atomic<std::uint8_t>[]>(mOrigins.size());
     for (std::size_t n = 0; n < mOrigins.size(); ++n) mState[n].store(kEmpty, std::memory_order_relaxed);
     makeTable();
@@ -82,7 +89,32 @@ LeafBricks::makeTable()
     }
     mTableEntries = entries;
     mTable = std::make_unique<std::atomic<std::int32_t>[]>(entries);
-    for (std::size_t e = 0; e < entries; ++e) mTable[e].store(-1, std::memory_order_relaxed);
+    for (std::size_t e = 0; e < entries; ++e) mTable[e].store(kEmptyBlock, std::memory_order_relaxed);
+    // Bricks wait to be filled (-1); so do the blocks of active tiles, but uniform ones, whose
+    // value's brick serves at once.
+    for (const openvdb::Coord& o : mOrigins) mTable[tableSlot(o)].store(-1, std::memory_order_relaxed);
+    const openvdb::CoordBBox voxels(blocks.min() << 3, (blocks.max() << 3).offsetBy(kLeafDim - 1));
+    openvdb::tree::ValueAccessor<const openvdb::Int32Tree> index(mIndex);
+    auto tile = mTree->cbeginValueOn();
+    tile.setMaxDepth(openvdb::FloatTree::ValueOnCIter::LEAF_DEPTH - 1);
+    for (; tile; ++tile) {
+        openvdb::CoordBBox box;
+        tile.getBoundingBox(box);
+        box.intersect(voxels);
+        if (box.empty()) continue;
+        for (int x = box.min().x(); x <= box.max().x(); x += kLeafDim) {
+            for (int y = box.min().y(); y <= box.max().y(); y += kLeafDim) {
+                for (int z = box.min().z(); z <= box.max().z(); z += kLeafDim) {
+                    const openvdb::Coord block(x, y, z);
+                    const std::int32_t code = index.getValue(block);
+                    const std::size_t u = std::size_t(kFirstUniform - code);
+                    const bool hasBrick = code <= kFirstUniform && u < mUniformBricks;
+                    mTable[tableSlot(block)].store(hasBrick ? std::int32_t(mOrigins.size() + u) : -1,
+                                                   std::memory_order_relaxed);
+                }
+            }
+        }
+    }
 }
 
 std::int32_t

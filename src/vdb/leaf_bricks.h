@@ -96,12 +96,13 @@ public:
     /// Bytes held by the filled bricks and the index.
     std::size_t memoryBytes() const
     {
-        return filledCount() * kBrickVoxels * sizeof(float) + mIndex.memUsage() +
+        return (filledCount() + mUniformBricks) * kBrickVoxels * sizeof(float) + mIndex.memUsage() +
                mOrigins.capacity() * (sizeof(openvdb::Coord) + 1) + mTableEntries * sizeof(std::int32_t);
     }
 
-    /// @brief The filled bricks as the SIMD sums read them (entries null where the bricks'
-    /// bounding box holds more than kMaxTableEntries blocks, or none are made).
+    /// @brief The filled bricks as the SIMD kernels read them, and the uniform tile blocks
+    /// (entries null where the bricks' bounding box holds more than kMaxTableEntries blocks,
+    /// or none are made).
     BrickTable table() const
     {
         static_assert(sizeof(std::atomic<std::int32_t>) == sizeof(std::int32_t) &&
@@ -114,6 +115,9 @@ public:
     }
     /// The most blocks the table may span (16 MiB of entries): a small grid's box.
     static constexpr std::size_t kMaxTableEntries = std::size_t(1) << 22;
+    /// The most uniform tile values given a brick of their own for the table (2.9 KiB each);
+    /// blocks of the others stay on the scalar stencils.
+    static constexpr std::size_t kMaxUniformBricks = 64;
 
     /// Offset in a brick of the voxel at local coordinates (x, y, z), each in [0, 8].
     static constexpr int offset(int x, int y, int z) { return x * kStrideX + y * kStrideY + z; }
@@ -144,10 +148,11 @@ private:
     std::unique_ptr<std::atomic<std::uint8_t>[]> mState;  ///< kEmpty, kFilling or kFilled
     mutable std::atomic<std::size_t> mFilled{0};
     std::vector<float> mUniformValues;
-    /// Block -> brick number once filled, else -1 (table()).
+    /// Block -> brick number once filled, -1 before, or kEmptyBlock (table()).
     std::unique_ptr<std::atomic<std::int32_t>[]> mTable;
     int mTableOrigin[3] = {}, mTableDim[3] = {};
     std::size_t mTableEntries = 0;
+    std::size_t mUniformBricks = 0;  ///< bricks of uniform values, after the leaves' (table only)
 };
 
 /// @brief The voxel source samplers take on the sparse path: stencils from the bricks, or

@@ -107,8 +107,16 @@ public:
             }
             openvdb::math::DDA<RayT, kLog2Region> region(ray, super.time(), super.next());
             do {
-                if (!regionOccupied(region.voxel())) {
+                const std::uint64_t w = wordOf(region.voxel());
+                if (w == kOutside || mWords[w] == 0) {
                     endRun(region.time());
+                    continue;
+                }
+                // Why no leaf DDA in a full region: no run ends inside it, and one that starts
+                // there starts where the ray enters it (the leaf DDA's first time). Dense
+                // volumes (a fog sphere) are mostly such regions.
+                if (mWords[w] == ~std::uint64_t(0)) {
+                    if (t.t0 < 0) t.t0 = region.time();
                     continue;
                 }
                 openvdb::math::DDA<RayT, kLog2Dim> dda(ray, region.time(), region.next());

@@ -36,6 +36,9 @@
 /// extinction is grey (the same argument in every channel), the leaf bitmap for shadow spans
 /// (empty 128^3 and 32^3 regions passed over whole), and shadow rays that end past the last block of
 /// their column along the light (LightColumns) instead of at the bbox.
+/// With grey extinction the shadow rays of a row's lit samples run in SIMD lanes, 8 consecutive
+/// samples' rays side by side, and the primary densities 8 to an iteration
+/// (VdbRenderSettings::simd; vdb_render_tracer.h): the same sums in the same order.
 ///
 /// Differs from vdb_render:
 /// - Samples are taken at the index-ray position itself; vdb_render maps it to world and

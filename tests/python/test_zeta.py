@@ -71,6 +71,12 @@ def test_the_vdb_render_model():
     result = zeta.render(cube_grid(), model="vdb_render", res=(32, 24), translate=(0, 0, 40))
     assert result["image"].shape == (24, 32, 4)
     assert result["stats"]["shadow_samples"] > 0
+    # Its shadow packets and primary lanes render the scalar path's image.
+    scalar = zeta.render(cube_grid(), model="vdb_render", res=(32, 24), translate=(0, 0, 40), simd="off")
+    assert np.max(np.abs(scalar["image"] - result["image"])) <= 1e-6
+    assert scalar["stats"]["shadow_samples"] == result["stats"]["shadow_samples"]
+    with pytest.raises(zeta.InputError, match="simd: neon is not one of auto, off, avx2 or avx512"):
+        zeta.render(cube_grid(), model="vdb_render", simd="neon")
 
 
 def test_progress_is_called_and_reaches_one():

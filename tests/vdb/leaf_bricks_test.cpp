@@ -179,6 +179,39 @@ TEST(LeafBricks, TheCapDecidesWhetherBricksAreMade)
     EXPECT_EQ(none.filledCount(), 0u);
 }
 
+TEST(LeafBricks, TheTableMarksEmptyBlocksUniformTilesAndBricksStillToFill)
+{
+    test::initOpenVdb();
+    // A 128^3 tile at the origin, a leaf on its +x face and one at its far corner.
+    openvdb::FloatGrid grid(0.0f);
+    grid.tree().addTile(2, Coord(0), 0.4f, true);
+    grid.tree().setValueOn(Coord(130, 3, 3), 0.7f);
+    grid.tree().setValueOn(Coord(-5, 200, 200), 0.2f);
+    const LeafBricks bricks(grid.tree());
+    const BrickTable table = bricks.table();
+    ASSERT_NE(table.entries, nullptr);
+    auto entry = [&](const Coord& ijk) {
+        const int bx = (ijk.x() >> 3) - table.origin[0], by = (ijk.y() >> 3) - table.origin[1],
+                  bz = (ijk.z() >> 3) - table.origin[2];
+        return table.entries[(std::size_t(bx) * table.dim[1] + by) * table.dim[2] + bz];
+    };
+    EXPECT_EQ(entry(Coord(60, 150, 60)), kEmptyBlock) << "no leaf, no tile";
+    EXPECT_EQ(entry(Coord(130, 3, 3)), -1) << "a leaf's brick, not filled yet";
+    EXPECT_EQ(entry(Coord(120, 3, 3)), -1) << "a tile block whose stencils reach the leaf";
+    // A uniform tile block: a brick of the tile's value, past the leaves' bricks.
+    const std::int32_t uniform = entry(Coord(60, 60, 60));
+    ASSERT_GE(uniform, std::int32_t(bricks.brickCount()));
+    for (int v = 0; v < LeafBricks::kBrickVoxels; v += 37) {
+        EXPECT_EQ(table.bricks[std::size_t(uniform) * LeafBricks::kBrickVoxels + std::size_t(v)], 0.4f);
+    }
+    // A sampler filling the leaf's brick publishes it.
+    BrickVoxels voxels(bricks);
+    float v[8];
+    voxels.stencil(Coord(130, 3, 3), v);
+    EXPECT_GE(entry(Coord(130, 3, 3)), 0);
+    EXPECT_LT(entry(Coord(130, 3, 3)), std::int32_t(bricks.brickCount()));
+}
+
 TEST(LeafBricks, ABrickIsFilledOnlyWhenASamplerFirstReachesItsBlock)
 {
     test::initOpenVdb();

@@ -141,6 +141,8 @@ expectParity(const std::string& dir, const std::string& vdbPath, VdbRenderSettin
     ::testing::Test::RecordProperty(what + " max_abs_diff", number(d.maxAbs));
     ASSERT_TRUE(d.sameSize) << what;
     EXPECT_LE(d.rms, kMaxRmse) << what << ": " << d.describe();
+    // Every value as vdb_render's, to float rounding (measured: identical).
+    EXPECT_LE(d.maxAbs, kFloatTolerance) << what << ": " << d.describe();
     // Not vacuous: the volume shows.
     EXPECT_GT(channelMean(theirs, 3), kMinMeanAlpha) << what << ": vdb_render's image is nearly empty";
 }

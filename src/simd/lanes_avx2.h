@@ -1,24 +1,28 @@
-/// @file brick_run_avx2.cpp
-/// @brief sumBrickRun with 4 lanes of AVX2 (compiled with -mavx2 -mfma).
+#pragma once
+/// @file lanes_avx2.h
+/// @brief The SIMD kernels' lanes type for AVX2: 4 doubles, their floats and int32s.
+/// Included by kernels_avx2.cpp alone (compiled for AVX2 and FMA); an unnamed namespace, so
+/// that no other unit's copy can be merged with it.
 
 #include <immintrin.h>
-
-#include "simd/brick_run_kernel.h"
 
 namespace zeta {
 namespace {
 
 struct Avx2Lanes {
     using D = __m256d;
+    using F = __m128;  ///< one float a lane
     using I = __m128i;
     using M = __m128i;  ///< all ones in a set lane
     static constexpr int N = 4;
     static D set1(double v) { return _mm256_set1_pd(v); }
     static I set1i(int v) { return _mm_set1_epi32(v); }
     static D iota() { return _mm256_setr_pd(0, 1, 2, 3); }
+    static D load(const double* p) { return _mm256_loadu_pd(p); }
     static D add(D a, D b) { return _mm256_add_pd(a, b); }
     static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
     static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
+    static D div(D a, D b) { return _mm256_div_pd(a, b); }
     static D floor(D a) { return _mm256_floor_pd(a); }
     static I toInt(D a) { return _mm256_cvttpd_epi32(a); }
     static I addi(I a, I b) { return _mm_add_epi32(a, b); }
@@ -44,11 +48,32 @@ struct Avx2Lanes {
     {
         return _mm_movemask_ps(_mm_castsi128_ps(_mm_and_si128(mask, _mm_cmpgt_epi32(_mm_setzero_si128(), a)))) == 0;
     }
-    /// @brief The floats at base[at] and base[at + 1] of each lane, as doubles.
+
+    // Lane sets as bits (lane l: bit l), for the shadow march's bookkeeping.
+    static unsigned bits(M m) { return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m))); }
+    static M maskOf(unsigned bits)
+    {
+        const I bit = _mm_setr_epi32(1, 2, 4, 8);
+        return _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(int(bits)), bit), bit);
+    }
+    /// !(a <= b) per lane: true where either is NaN, as the scalar loops' tests read.
+    static unsigned notLessEqual(D a, D b) { return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_NLE_UQ))); }
+    /// !(a < b) per lane.
+    static unsigned notLess(D a, D b) { return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_NLT_UQ))); }
+    static D select(unsigned bits, D a, D b)
+    {
+        const __m256i bit = _mm256_setr_epi64x(1, 2, 4, 8);
+        const __m256i m = _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(bits), bit), bit);
+        return _mm256_blendv_pd(b, a, _mm256_castsi256_pd(m));
+    }
+    static unsigned negative(I a) { return unsigned(_mm_movemask_ps(_mm_castsi128_ps(a))); }
+    static unsigned equal(I a, int v) { return bits(_mm_cmpeq_epi32(a, _mm_set1_epi32(v))); }
+
+    /// @brief The floats at base[at] and base[at + 1] of each lane.
     /// @details Why one 8-byte load a lane and not vgatherdpd: on this project's AMD EPYC the
     /// gathers measured 14.0 (AVX-512) and 16.4 (AVX2) TSC cycles a sample, the loads 12.5 and
     /// 14.7 (BM_SumSamples_Simd); the brick numbers' gather stays (its loads measured 16.1).
-    static void gatherPair(const float* base, I at, D& first, D& second)
+    static void gatherPairFloat(const float* base, I at, F& first, F& second)
     {
         alignas(16) int lane[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(lane), at);
@@ -59,8 +84,21 @@ struct Avx2Lanes {
         };
         const __m256 pairs = _mm256_castpd_ps(_mm256_setr_pd(pair(0), pair(1), pair(2), pair(3)));
         const __m256 split = _mm256_permutevar8x32_ps(pairs, _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
-        first = _mm256_cvtps_pd(_mm256_castps256_ps128(split));
-        second = _mm256_cvtps_pd(_mm256_extractf128_ps(split, 1));
+        first = _mm256_castps256_ps128(split);
+        second = _mm256_extractf128_ps(split, 1);
+    }
+    static void gatherPair(const float* base, I at, D& first, D& second)
+    {
+        F a, b;
+        gatherPairFloat(base, at, a, b);
+        first = _mm256_cvtps_pd(a);
+        second = _mm256_cvtps_pd(b);
+    }
+    static D toDouble(F a) { return _mm256_cvtps_pd(a); }
+    /// a + float((b - a) * w): BoxSampler's lerp, in float with a double weight.
+    static F lerpFloat(F a, F b, D w)
+    {
+        return _mm_add_ps(a, _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtps_pd(_mm_sub_ps(b, a)), w)));
     }
     /// a + (b - a) * f, as trilinearBlend forms it.
     static D lerp(D a, D b, D f) { return _mm256_fmadd_pd(_mm256_sub_pd(b, a), f, a); }
@@ -77,11 +115,4 @@ struct Avx2Lanes {
 };
 
 } // namespace
-
-BrickRunSum
-sumBrickRunAvx2(const BrickRun& run, double limit)
-{
-    return sumBrickRunLanes<Avx2Lanes>(run, limit);
-}
-
 } // namespace zeta

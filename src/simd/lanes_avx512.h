@@ -1,24 +1,28 @@
-/// @file brick_run_avx512.cpp
-/// @brief sumBrickRun with 8 lanes of AVX-512 (compiled with -mavx512f -mavx512vl -mavx512dq -mfma).
+#pragma once
+/// @file lanes_avx512.h
+/// @brief The SIMD kernels' lanes type for AVX-512: 8 doubles, their floats and int32s.
+/// Included by kernels_avx512.cpp alone (compiled for AVX-512); an unnamed namespace, so that
+/// no other unit's copy can be merged with it.
 
 #include <immintrin.h>
-
-#include "simd/brick_run_kernel.h"
 
 namespace zeta {
 namespace {
 
 struct Avx512Lanes {
     using D = __m512d;
+    using F = __m256;  ///< one float a lane
     using I = __m256i;
     using M = __mmask8;
     static constexpr int N = 8;
     static D set1(double v) { return _mm512_set1_pd(v); }
     static I set1i(int v) { return _mm256_set1_epi32(v); }
     static D iota() { return _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7); }
+    static D load(const double* p) { return _mm512_loadu_pd(p); }
     static D add(D a, D b) { return _mm512_add_pd(a, b); }
     static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
     static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
+    static D div(D a, D b) { return _mm512_div_pd(a, b); }
     static D floor(D a) { return _mm512_roundscale_pd(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
     static I toInt(D a) { return _mm512_cvttpd_epi32(a); }
     static I addi(I a, I b) { return _mm256_add_epi32(a, b); }
@@ -37,11 +41,23 @@ struct Avx512Lanes {
         return _mm256_mmask_i32gather_epi32(_mm256_set1_epi32(-1), mask, at, table, 4);
     }
     static bool allNonNegative(I a, M mask) { return _mm256_mask_cmplt_epi32_mask(mask, a, _mm256_setzero_si256()) == 0; }
-    /// @brief The floats at base[at] and base[at + 1] of each lane, as doubles.
+
+    // Lane sets as bits (lane l: bit l), for the shadow march's bookkeeping.
+    static unsigned bits(M m) { return unsigned(m); }
+    static M maskOf(unsigned bits) { return M(bits); }
+    /// !(a <= b) per lane: true where either is NaN, as the scalar loops' tests read.
+    static unsigned notLessEqual(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NLE_UQ); }
+    /// !(a < b) per lane.
+    static unsigned notLess(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NLT_UQ); }
+    static D select(unsigned bits, D a, D b) { return _mm512_mask_blend_pd(M(bits), b, a); }
+    static unsigned negative(I a) { return _mm256_cmplt_epi32_mask(a, _mm256_setzero_si256()); }
+    static unsigned equal(I a, int v) { return _mm256_cmpeq_epi32_mask(a, _mm256_set1_epi32(v)); }
+
+    /// @brief The floats at base[at] and base[at + 1] of each lane.
     /// @details Why one 8-byte load a lane and not vgatherdpd: on this project's AMD EPYC the
     /// gathers measured 14.0 (AVX-512) and 16.4 (AVX2) TSC cycles a sample, the loads 12.5 and
     /// 14.7 (BM_SumSamples_Simd); the brick numbers' gather stays (its loads measured 16.1).
-    static void gatherPair(const float* base, I at, D& first, D& second)
+    static void gatherPairFloat(const float* base, I at, F& first, F& second)
     {
         alignas(32) int lane[8];
         _mm256_store_si256(reinterpret_cast<__m256i*>(lane), at);
@@ -54,8 +70,21 @@ struct Avx512Lanes {
             _mm512_castpd_ps(_mm512_setr_pd(pair(0), pair(1), pair(2), pair(3), pair(4), pair(5), pair(6), pair(7)));
         const __m512 split =
             _mm512_permutexvar_ps(_mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 1, 3, 5, 7, 9, 11, 13, 15), pairs);
-        first = _mm512_cvtps_pd(_mm512_castps512_ps256(split));
-        second = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(split), 1)));
+        first = _mm512_castps512_ps256(split);
+        second = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(split), 1));
+    }
+    static void gatherPair(const float* base, I at, D& first, D& second)
+    {
+        F a, b;
+        gatherPairFloat(base, at, a, b);
+        first = _mm512_cvtps_pd(a);
+        second = _mm512_cvtps_pd(b);
+    }
+    static D toDouble(F a) { return _mm512_cvtps_pd(a); }
+    /// a + float((b - a) * w): BoxSampler's lerp, in float with a double weight.
+    static F lerpFloat(F a, F b, D w)
+    {
+        return _mm256_add_ps(a, _mm512_cvtpd_ps(_mm512_mul_pd(_mm512_cvtps_pd(_mm256_sub_ps(b, a)), w)));
     }
     /// a + (b - a) * f, as trilinearBlend forms it.
     static D lerp(D a, D b, D f) { return _mm512_fmadd_pd(_mm512_sub_pd(b, a), f, a); }
@@ -65,11 +94,4 @@ struct Avx512Lanes {
 };
 
 } // namespace
-
-BrickRunSum
-sumBrickRunAvx512(const BrickRun& run, double limit)
-{
-    return sumBrickRunLanes<Avx512Lanes>(run, limit);
-}
-
 } // namespace zeta
