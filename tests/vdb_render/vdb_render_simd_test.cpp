@@ -8,9 +8,7 @@
 #include "zeta/image_difference.h"
 
 #include <gtest/gtest.h>
-#include <openvdb/io/File.h>
 
-#include <filesystem>
 #include <string>
 
 namespace zeta {
@@ -56,18 +54,12 @@ small(const Vec3d& eye, const Vec3d& target)
     return s;
 }
 
-/// smoke1 as vdb_render reads it, or null where the shared assets are missing.
+/// smoke1 as vdb_render reads it (half floats widened), or null where the shared assets are missing.
 openvdb::FloatGrid::Ptr
 smoke()
 {
-    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/smoke1.vdb";
-    if (!std::filesystem::exists(path)) return nullptr;
-    test::initOpenVdb();
-    openvdb::io::File file(path);
-    file.open();
-    auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid(file.beginName().gridName()));
-    file.close();
-    return grid;
+    const openvdb::GridPtrVec grids = test::readVdbIfThere(std::string(ZETA_SHARED_ASSETS) + "/smoke1.vdb");
+    return grids.empty() ? nullptr : openvdb::gridPtrCast<openvdb::FloatGrid>(grids.front());
 }
 
 /// A tile of 128^3 voxels (density 0.4) inside leaves at two opposite corners, and a fog
