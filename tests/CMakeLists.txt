@@ -29,6 +29,7 @@ else()
     vdb/span_walker_test.cpp
     vdb/leaf_bricks_test.cpp
     vdb/leaf_occupancy_test.cpp
+    vdb/block_dda_test.cpp
     vdb/light_columns_test.cpp
     vdb/file_read_buffer_test.cpp
     vdb/voxel_validation_test.cpp

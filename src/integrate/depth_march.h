@@ -11,6 +11,7 @@
 /// exp (and one expm1, for the opacity's relative precision) per ray and channel. The stop
 /// test on T becomes one on D: every channel's T < minTransmittance once D > stopDepth.
 
+#include "core/hot_inline.h"
 #include "integrate/lattice_walk.h"
 
 #include <openvdb/openvdb.h>

@@ -62,7 +62,9 @@ marchShadowRaysLanes(const ShadowLight& s, const ShadowRay* rays, int count, dou
     std::int64_t samples = 0;
     st.blocked = 0;
     for (;;) {
-        live &= ~L::notLessEqual(L::mul(k, h), t1);
+        // Lanes whose lattice has not ended: k alone decides, not the sums.
+        unsigned inRange = active & ~L::notLessEqual(L::mul(k, h), t1);
+        live &= inRange;
         // The group is done: its rays hand their depths over, and the lanes take the next
         // rays (those with no sample done at once). Why groups: consecutive lit samples'
         // shadow rays run side by side through the same bricks (a lane taking the next ray
@@ -87,16 +89,19 @@ marchShadowRaysLanes(const ShadowLight& s, const ShadowRay* rays, int count, dou
             }
             load();
             if (active == 0) break;
+            inRange = active;
         }
         // Every lane's lattice point and its block's entry: a brick, kEmptyBlock, or a sample
         // for the caller (-1, also outside the table).
         const D t = L::mul(k, h);
         const D px = L::add(ex, L::mul(dx, t)), py = L::add(ey, L::mul(dy, t)), pz = L::add(ez, L::mul(dz, t));
-        const BoxCells<L> cells = boxCells<L>(table, px, py, pz, L::maskOf(active));
+        const BoxCells<L> cells = boxCells<L>(table, px, py, pz, L::maskOf(inRange));
         const I entry = L::gatherInt(table.entries, cells.slot, cells.inside);
         const unsigned negative = L::negative(entry);
-        // Only live lanes' samples go to the caller.
-        const unsigned blocked = active & negative & ~L::equal(entry, kEmptyBlock);
+        // Only live lanes' samples go to the caller. Why inRange in the first test: ended
+        // lanes walk out of the table, and a branch taken for them, then undone by live (which
+        // waits for the sums), stalled every iteration (227 cycles an iteration on smoke1).
+        const unsigned blocked = inRange & negative & ~L::equal(entry, kEmptyBlock);
         if (blocked != 0 && (blocked & live) != 0) {
             save();
             st.blocked = blocked & live;

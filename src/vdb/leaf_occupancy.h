@@ -5,6 +5,7 @@
 /// VolumeRayIntersector::hits without the tree.
 
 #include "core/convention.h"
+#include "vdb/block_dda.h"
 
 #include <openvdb/math/DDA.h>
 #include <openvdb/openvdb.h>
@@ -37,11 +38,13 @@ intersectorBox(const TreeT& tree)
 /// a word of a second table holds the 4^3 regions of a 128^3 super region, a bit each.
 /// Why: a production cache fills about 1% of its box, and with a bit per block in rows the
 /// bits of a ray's blocks missed the cache at nearly every step.
-/// hits() walks the same leaf-level DDA (math::DDA<Ray, 3>) as VolumeRayIntersector inside the
-/// regions a region-level DDA finds set, itself inside the super regions a third DDA finds set, and merges runs of set blocks into spans by the same
-/// rules, so the spans agree with the intersector's to rounding (it restarts its DDA at every
-/// internal node too). A bit test replaces the accessor probes of every level: for rays that
-/// all start inside the volume (shadow rays) that is most of the cost of a span walk.
+/// hits() walks the same leaf-level DDA (math::DDA<Ray, 3>'s steps, as BlockDda takes them) as
+/// VolumeRayIntersector inside the regions a region-level DDA finds set (passing over full
+/// ones whole), itself inside the super regions a third DDA finds set, and merges runs of set
+/// blocks into spans by the same rules, so the spans agree with the intersector's to rounding
+/// (it restarts its DDA at every internal node too). A bit test replaces the accessor probes of
+/// every level: for rays that all start inside the volume (shadow rays) that is most of the
+/// cost of a span walk.
 class LeafOccupancy {
 public:
     /// Largest bitmap built, in blocks (16 MiB of bits); a box past it is refused.
@@ -61,9 +64,7 @@ public:
     {
         const std::uint64_t w = wordOf(ijk);
         if (w == kOutside) return false;
-        const int bit = ((ijk.x() >> kLog2Dim) & kWordMask) << (2 * kLog2WordDim) |
-                        ((ijk.y() >> kLog2Dim) & kWordMask) << kLog2WordDim | ((ijk.z() >> kLog2Dim) & kWordMask);
-        return (mWords[w] >> bit) & 1u;
+        return (mWords[w] >> bitOf(ijk)) & 1u;
     }
 
     /// Whether the 32^3 region holding index coordinate @a ijk has a set block; false outside.
@@ -99,13 +100,13 @@ public:
             if (t.valid()) times.push_back(t);
             t.set(-1, -1);
         };
-        openvdb::math::DDA<RayT, kLog2Super> super(ray);
+        BlockDda<RayT, kLog2Super> super(ray, ray.t0(), ray.t1());
         do {
             if (!superRegionOccupied(super.voxel())) {
                 endRun(super.time());
                 continue;
             }
-            openvdb::math::DDA<RayT, kLog2Region> region(ray, super.time(), super.next());
+            BlockDda<RayT, kLog2Region> region(ray, super.time(), super.next());
             do {
                 const std::uint64_t w = wordOf(region.voxel());
                 if (w == kOutside || mWords[w] == 0) {
@@ -119,9 +120,15 @@ public:
                     if (t.t0 < 0) t.t0 = region.time();
                     continue;
                 }
-                openvdb::math::DDA<RayT, kLog2Dim> dda(ray, region.time(), region.next());
+                // The region's blocks test their bit of its word; the DDA's last block may lie
+                // past the region (its exit rounded the other way), tested in full.
+                const std::uint64_t word = mWords[w];
+                const openvdb::Coord r = regionOf(region.voxel());
+                BlockDda<RayT, kLog2Dim> dda(ray, region.time(), region.next());
                 do {
-                    if (!occupied(dda.voxel())) {
+                    const openvdb::Coord& b = dda.voxel();
+                    const bool set = regionOf(b) == r ? ((word >> bitOf(b)) & 1u) != 0 : occupied(b);
+                    if (!set) {
                         endRun(dda.time());
                     } else if (t.t0 < 0) {
                         t.t0 = dda.time();  // the first set block of a run
@@ -171,10 +178,23 @@ private:
     /// far below any lattice spacing.
     static constexpr double kRegionExitSlack = 1e-3;
 
+    /// The bit, in its region's word, of the block holding index coordinate @a ijk.
+    static int bitOf(const openvdb::Coord& ijk)
+    {
+        return ((ijk.x() >> kLog2Dim) & kWordMask) << (2 * kLog2WordDim) |
+               ((ijk.y() >> kLog2Dim) & kWordMask) << kLog2WordDim | ((ijk.z() >> kLog2Dim) & kWordMask);
+    }
+
+    /// The region (32^3 voxels) holding index coordinate @a ijk, in regions.
+    static openvdb::Coord regionOf(const openvdb::Coord& ijk)
+    {
+        return openvdb::Coord(ijk.x() >> kLog2Region, ijk.y() >> kLog2Region, ijk.z() >> kLog2Region);
+    }
+
     /// The word of the region holding index coordinate @a ijk, or kOutside.
     std::uint64_t wordOf(const openvdb::Coord& ijk) const
     {
-        const openvdb::Coord r(ijk.x() >> kLog2Region, ijk.y() >> kLog2Region, ijk.z() >> kLog2Region);
+        const openvdb::Coord r = regionOf(ijk);
         if (r.x() < mMin.x() || r.y() < mMin.y() || r.z() < mMin.z() || r.x() >= mMax.x() || r.y() >= mMax.y() ||
             r.z() >= mMax.z()) {
             return kOutside;
@@ -203,8 +223,7 @@ private:
     void set(const openvdb::Coord& b)
     {
         const openvdb::Coord voxel(b.x() << kLog2Dim, b.y() << kLog2Dim, b.z() << kLog2Dim);
-        const int bit = (b.x() & kWordMask) << (2 * kLog2WordDim) | (b.y() & kWordMask) << kLog2WordDim | (b.z() & kWordMask);
-        mWords[wordOf(voxel)] |= std::uint64_t(1) << bit;
+        mWords[wordOf(voxel)] |= std::uint64_t(1) << bitOf(voxel);
     }
 
     std::uint64_t superOf(const openvdb::Coord& r) const
