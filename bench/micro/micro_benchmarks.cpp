@@ -1,6 +1,7 @@
 /// @file micro_benchmarks.cpp
 /// @brief Google Benchmark micro-benchmarks of the inner pieces: the span walk, the density
-/// samplers, the telescoped density sums (scalar and SIMD) and the opacity table. Not tests:
+/// samplers, the telescoped density sums (scalar and SIMD), vdb_render's shadow rays in SIMD
+/// lanes and the opacity table. Not tests:
 /// tools/bench.sh runs them.
 ///
 ///   build/bench/zeta_micro_bench [--benchmark_filter=REGEX]
@@ -20,6 +21,7 @@
 #include "vdb/dense_grid.h"
 #include "vdb/density_volume.h"
 #include "vdb/leaf_bricks.h"
+#include "vdb/leaf_occupancy.h"
 #include "vdb/samplers.h"
 #include "vdb/span_topology.h"
 #include "vdb/span_walker.h"
@@ -246,6 +248,62 @@ BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 }
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
+
+/// @brief vdb_render's shadow rays (--model vdb_render) in SIMD lanes: a ray toward the light
+/// (0.3, 0.3, 0) from every voxel step of every fixture ray where the density reaches the
+/// cutoff, vdb_render's shadow step 3 and gain 0.2, over bricks made without extra blocks and
+/// filled beforehand; cycles per lattice point sampled (the kernel counts them).
+void
+BM_ShadowRays_Simd(benchmark::State& state, zeta::SimdMode form)
+{
+    if (!zeta::simdSupported(form)) {
+        state.SkipWithError("this CPU lacks the instructions");
+        return;
+    }
+    Fixture& f = Fixture::get();
+    const openvdb::FloatGrid& grid = f.volume->grid();
+    const zeta::LeafBricks bricks(grid.tree());
+    zeta::BrickVoxels fill(bricks);
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+        float v[8];
+        fill.stencil(leaf->origin(), v);
+    }
+    constexpr double kStep = 3.0, kGain = 0.2, kCutoff = 0.005;
+    const Vec3d light = Vec3d(0.3, 0.3, 0.0).unit();
+    const openvdb::CoordBBox box = zeta::intersectorBox(grid.tree());
+    std::vector<zeta::ShadowRay> rays;
+    for (const BoxRay& r : f.rays) {
+        for (double t = 0.5; t < r.length; t += 1.0) {
+            const Vec3d p = r.entry + r.dir * t;
+            if (openvdb::tools::BoxSampler::sample(grid.tree(), p) < kCutoff) continue;
+            openvdb::math::Ray<double> ray(p, light);
+            if (!ray.clip(box)) continue;
+            rays.push_back(zeta::ShadowRay{{p[0], p[1], p[2]}, std::ceil(ray.t0() / kStep), ray.t1()});
+        }
+    }
+    const zeta::ShadowLight s{bricks.table(), {light[0], light[1], light[2]}, kStep, kGain, kCutoff,
+                              std::log(kCutoff / 3.0) / (2.0 * -1.6)};
+    const zeta::MarchShadowRays march = zeta::marchShadowRaysFor(form);
+    std::vector<double> depth(rays.size());
+    std::uint64_t ticks = 0, samples = 0;
+    for (auto _ : state) {
+        zeta::ShadowLanes lanes;
+        zeta::startShadowLanes(lanes);
+        const std::uint64_t t0 = __rdtsc();
+        march(s, rays.data(), int(rays.size()), depth.data(), lanes);
+        ticks += __rdtsc() - t0;
+        if (lanes.blocked != 0) {
+            state.SkipWithError("a lane met a block the table cannot serve");
+            return;
+        }
+        samples += std::uint64_t(lanes.samples);
+    }
+    benchmark::DoNotOptimize(depth.data());
+    state.counters["cycles/sample"] = double(ticks) / double(samples);
+    state.counters["rays"] = double(rays.size());
+}
+BENCHMARK_CAPTURE(BM_ShadowRays_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ShadowRays_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
 
 /// Per-step opacities 1 - zeta for depths spread over the table's range.
 template <typename OpacityF>
