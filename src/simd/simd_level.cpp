@@ -42,40 +42,45 @@ resolveSimd(SimdMode mode)
     return mode;
 }
 
-SumBrickRun
-sumBrickRunFor(SimdMode resolved)
+namespace {
+
+/// The kernels of one resolved mode (none for Off).
+struct Kernels {
+    SumBrickRun sum = nullptr;
+    MarchShadowRays march = nullptr;
+    SampleBoxPoints box = nullptr;
+};
+
+Kernels
+kernelsOf(SimdMode resolved)
 {
     switch (resolved) {
-    case SimdMode::Avx512: return &sumBrickRunAvx512;
-    case SimdMode::Avx2: return &sumBrickRunAvx2;
+    case SimdMode::Avx512: return {&sumBrickRunAvx512, &marchShadowRaysAvx512, &sampleBoxPointsAvx512};
+    case SimdMode::Avx2: return {&sumBrickRunAvx2, &marchShadowRaysAvx2, &sampleBoxPointsAvx2};
     case SimdMode::Auto:
     case SimdMode::Off: break;
     }
-    return nullptr;
+    return {};
+}
+
+} // namespace
+
+SumBrickRun
+sumBrickRunFor(SimdMode resolved)
+{
+    return kernelsOf(resolved).sum;
 }
 
 MarchShadowRays
 marchShadowRaysFor(SimdMode resolved)
 {
-    switch (resolved) {
-    case SimdMode::Avx512: return &marchShadowRaysAvx512;
-    case SimdMode::Avx2: return &marchShadowRaysAvx2;
-    case SimdMode::Auto:
-    case SimdMode::Off: break;
-    }
-    return nullptr;
+    return kernelsOf(resolved).march;
 }
 
 SampleBoxPoints
 sampleBoxPointsFor(SimdMode resolved)
 {
-    switch (resolved) {
-    case SimdMode::Avx512: return &sampleBoxPointsAvx512;
-    case SimdMode::Avx2: return &sampleBoxPointsAvx2;
-    case SimdMode::Auto:
-    case SimdMode::Off: break;
-    }
-    return nullptr;
+    return kernelsOf(resolved).box;
 }
 
 } // namespace zeta
