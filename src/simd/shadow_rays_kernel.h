@@ -32,9 +32,9 @@ marchShadowRaysLanes(const ShadowLight& s, const ShadowRay* rays, int count, dou
     // holding a ray is active until the group ends, and live until its lattice ends or its
     // depth passes the limit. Why two sets: live depends on the last sample's loads and
     // arithmetic, active only on the group's branch, so that the loads of one lattice point
-    // need not wait for the sums of the one before (with live in the loads' masks, 0.097 s
-    // on smoke1 against 0.0xx s); a branch per lane's end waited for them at every
-    // misprediction (0.079 s).
+    // need not wait for the sums of the one before (with live in the loads' masks smoke1's
+    // render phase took 0.097 s, with active there 0.079 s; a branch per lane's end, which
+    // waits for them at every misprediction, measured the same 0.079 s).
     D ex, ey, ez, k, t1, depth;
     unsigned active = 0, live = 0;
     auto load = [&] {
@@ -98,9 +98,9 @@ marchShadowRaysLanes(const ShadowLight& s, const ShadowRay* rays, int count, dou
         const BoxCells<L> cells = boxCells<L>(table, px, py, pz, L::maskOf(inRange));
         const I entry = L::gatherInt(table.entries, cells.slot, cells.inside);
         const unsigned negative = L::negative(entry);
-        // Only live lanes' samples go to the caller. Why inRange in the first test: ended
-        // lanes walk out of the table, and a branch taken for them, then undone by live (which
-        // waits for the sums), stalled every iteration (227 cycles an iteration on smoke1).
+        // Only live lanes' samples go to the caller. Why inRange in the first test: lanes
+        // past their lattice's end walk out of the table, and would take the branch at every
+        // step only for live (which waits for the sums) to undo it.
         const unsigned blocked = inRange & negative & ~L::equal(entry, kEmptyBlock);
         if (blocked != 0 && (blocked & live) != 0) {
             save();

@@ -120,15 +120,9 @@ public:
                     if (t.t0 < 0) t.t0 = region.time();
                     continue;
                 }
-                // The region's blocks test their bit of its word; the DDA's last block may lie
-                // past the region (its exit rounded the other way), tested in full.
-                const std::uint64_t word = mWords[w];
-                const openvdb::Coord r = regionOf(region.voxel());
                 BlockDda<RayT, kLog2Dim> dda(ray, region.time(), region.next());
                 do {
-                    const openvdb::Coord& b = dda.voxel();
-                    const bool set = regionOf(b) == r ? ((word >> bitOf(b)) & 1u) != 0 : occupied(b);
-                    if (!set) {
+                    if (!occupied(dda.voxel())) {
                         endRun(dda.time());
                     } else if (t.t0 < 0) {
                         t.t0 = dda.time();  // the first set block of a run

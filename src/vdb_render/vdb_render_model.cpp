@@ -53,10 +53,11 @@ mediumOf(const VdbRenderSettings& s, const openvdb::FloatGrid& grid)
                   Ray(Vec3d(0.0), s.lightDir.unit()).worldToIndex(grid)};
 }
 
-/// renderVdbRenderModel(), inside the task arena of the settings' thread count.
+/// renderVdbRenderModel(), inside the task arena of the settings' thread count; @a simdMode is
+/// s.simd resolved.
 Image
-renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const RenderControl& control,
-              RenderStats* stats, int threads)
+renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, SimdMode simdMode,
+              const RenderControl& control, RenderStats* stats, int threads)
 {
     Image image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
     RenderStats total;
@@ -107,7 +108,7 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, const 
     // Shadow rays in packets: grey extinction (a depth per ray), exact shadows over the bitmap,
     // and a brick table the lanes read.
     const BrickTable table = bricks.table();
-    const SimdMode simd = table.entries ? resolveSimd(s.simd) : SimdMode::Off;
+    const SimdMode simd = table.entries ? simdMode : SimdMode::Off;
     const MarchShadowRays march = medium.grey && !shadowCache && occupancy ? marchShadowRaysFor(simd) : nullptr;
     const SampleBoxPoints boxSamples = sampleBoxPointsFor(simd);
     const Vec3d lightDir = medium.shadowRay.dir();
@@ -148,12 +149,12 @@ renderVdbRenderModel(const openvdb::FloatGrid& grid, const VdbRenderSettings& s,
                      const RenderControl& control)
 {
     validate(s);
-    resolveSimd(s.simd);
+    const SimdMode simd = resolveSimd(s.simd);
     const openvdb::math::MapBase& map = *grid.transform().baseMap();
     if (!map.isLinear() || !grid.hasUniformVoxels()) {
         throw InputError("grid '" + grid.getName() + "': vdb_render's model needs a linear transform with uniform voxels");
     }
-    return runInArena(s.threads, [&](int threads) { return renderInArena(grid, s, control, stats, threads); });
+    return runInArena(s.threads, [&](int threads) { return renderInArena(grid, s, simd, control, stats, threads); });
 }
 
 } // namespace zeta

@@ -138,16 +138,30 @@ struct Tracer {
     /// local_util::floorVec3's int(std::floor(x)) per axis is trilinearCell's floorToInt.
     double sample(const Vec3d& p) { return sample(trilinearCell(p), p); }
 
+    /// @brief vdb_render's shadow ray from index point @a p into @a ray, clipped to the bbox
+    /// (what the intersector's setIndexRay does); false where it misses.
+    bool shadowRayFrom(const Medium& m, const Vec3d& p, Ray& ray) const
+    {
+        ray = m.shadowRay;
+        ray.setEye(p);
+        return ray.clip(box);
+    }
+
+    /// The time past which the shadow ray from @a p meets no block: its column's last block's
+    /// exit (LightColumns), else the bbox's (ray.t1()).
+    double shadowRayEnd(const Vec3d& p, const Ray& ray) const { return columns ? columns->exitTime(p) : ray.t1(); }
+
+    /// The gain hack: optical depth shrinks with distance @a t, to fake multiple scattering.
+    static double shadowDepthTerm(const Medium& m, double t, double d) { return d * m.shadowStep / (1.0 + t * m.gain); }
+
     /// @brief Call @a f(t, d) for every shadow sample of vdb_render's shadow ray from index point
     /// @a p whose density d reaches the cutoff, at distance t (voxels), until f returns false.
     /// @return false when the shadow ray misses the intersector's bbox.
     template <typename SampleF>
     bool forEachShadowSample(const Medium& m, const Vec3d& p, SampleF&& f)
     {
-        Ray ray = m.shadowRay;
-        ray.setEye(p);
-        // What the intersector's setIndexRay does.
-        if (!ray.clip(box)) return false;
+        Ray ray;
+        if (!shadowRayFrom(m, p, ray)) return false;
         // The shadow lattice is measured from the sample, like the primary one from the eye,
         // so the first shadowStep voxels toward the light never attenuate.
         const double ss = m.shadowStep;
@@ -155,8 +169,7 @@ struct Tracer {
             // Why no spans: a lattice time lies in one of the intersector's spans exactly when
             // its point lies in a set block (to rounding of the span ends), and the bit test
             // per sample costs less than the DDA's step per block the spans would need.
-            // Past its column's last block the shadow ray meets none (LightColumns).
-            const double tEnd = columns ? columns->exitTime(p) : ray.t1();
+            const double tEnd = shadowRayEnd(p, ray);
             occupancy->forEachOccupiedLatticePoint(ray, ss, tEnd, [&](double k, const Vec3d& q, const openvdb::Coord& ijk) {
                 const double d = sample(ijk, q);
                 ++stats.shadowSamples;
@@ -182,8 +195,7 @@ struct Tracer {
     bool shadowTransmittance(const Medium& m, const Vec3d& p, Vec3d& trans, double& depth)
     {
         depth = 0.0;
-        // The gain hack: optical depth shrinks with distance, to fake multiple scattering.
-        auto addDepth = [&](double t, double d) { return d * m.shadowStep / (1.0 + t * m.gain); };
+        auto addDepth = [&](double t, double d) { return shadowDepthTerm(m, t, d); };
         if (m.grey) {
             // Why no exp per sample: with equal channels vdb_render's product of exps is
             // exp(extinction * depth) to rounding, and its stop (|trans|^2 < cutoff) is a depth.
@@ -231,11 +243,10 @@ struct Tracer {
     /// where it misses the bbox (what forEachShadowSample sets up, without its walk).
     bool queueShadowRay(const Medium& m, const Vec3d& p)
     {
-        Ray ray = m.shadowRay;
-        ray.setEye(p);
-        if (!ray.clip(box)) return false;
-        const double tEnd = columns ? columns->exitTime(p) : ray.t1();
-        shadowRays.push_back(ShadowRay{{p[0], p[1], p[2]}, std::ceil(ray.t0() / m.shadowStep), std::min(ray.t1(), tEnd)});
+        Ray ray;
+        if (!shadowRayFrom(m, p, ray)) return false;
+        shadowRays.push_back(
+            ShadowRay{{p[0], p[1], p[2]}, std::ceil(ray.t0() / m.shadowStep), std::min(ray.t1(), shadowRayEnd(p, ray))});
         return true;
     }
 
@@ -250,7 +261,7 @@ struct Tracer {
             const double d = sample(ijk, q);
             ++stats.shadowSamples;
             if (!(d < m.cutoff)) {
-                lanes.depth[l] += d * m.shadowStep / (1.0 + t * m.gain);
+                lanes.depth[l] += shadowDepthTerm(m, t, d);
                 if (!(lanes.depth[l] <= m.opaqueShadowDepth)) lanes.t1[l] = -std::numeric_limits<double>::infinity();
             }
         }
