@@ -77,6 +77,10 @@ set_target_properties(zeta_lib PROPERTIES OUTPUT_NAME zeta EXPORT_NAME zeta VERS
                                           SOVERSION ${PROJECT_VERSION_MAJOR})
 # OpenVDB's and TBB's headers take most of a translation unit's parse: compiled once per target.
 zeta_precompile(zeta_lib)
+# Why -Bsymbolic-functions: the library's calls to its own functions (and its vtables' slots)
+# bind when it is linked, not by the dynamic loader's symbol lookups at every start; data
+# (OpenVDB's template statics) still resolves to one copy. Measured on `zeta --version`.
+target_link_options(zeta_lib PRIVATE -Wl,-Bsymbolic-functions)
 
 add_library(zeta_internal INTERFACE)
 target_include_directories(zeta_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -118,6 +122,8 @@ set_target_properties(zeta_main PROPERTIES OUTPUT_NAME zeta-cli RUNTIME_OUTPUT_D
                                            INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
 add_executable(zeta cli/launcher.cpp)
 target_compile_options(zeta PRIVATE -Wall -Wextra)
+# libstdc++ and libgcc linked in, libm dropped: the launcher's process loads libc alone.
+target_link_options(zeta PRIVATE -static-libstdc++ -static-libgcc -Wl,--as-needed)
 set_target_properties(zeta PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # Building zeta builds what it runs.
 add_dependencies(zeta zeta_main)

@@ -16,6 +16,7 @@
 #include "core/parallel_for.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -87,7 +88,9 @@ private:
     std::vector<char> mBuffer;
 };
 
-/// Bytes at a known offset of the hand-over file, read with pread (threads read at once).
+/// The hand-over file mapped read-only; threads read records at known offsets at once.
+/// Why a mapping rather than pread: the leaves are copied from the file's pages straight into
+/// their buffers, with no staging copy (measured on smoke1: see readTree).
 class Reader {
 public:
     explicit Reader(int fd) : mFd(fd)
@@ -95,23 +98,27 @@ public:
         struct stat st {};
         if (::fstat(fd, &st) != 0) throw std::runtime_error("grid hand-over: cannot stat the memory file");
         mSize = std::uint64_t(st.st_size);
+        if (mSize == 0) return;
+        void* p = ::mmap(nullptr, mSize, PROT_READ, MAP_SHARED, fd, 0);
+        if (p == MAP_FAILED) throw std::runtime_error(std::string("grid hand-over: cannot map the memory file: ") + std::strerror(errno));
+        mBytes = static_cast<const char*>(p);
     }
+    ~Reader()
+    {
+        if (mBytes) ::munmap(const_cast<char*>(mBytes), mSize);
+    }
+    Reader(const Reader&) = delete;
+    Reader& operator=(const Reader&) = delete;
 
     std::uint64_t size() const { return mSize; }
 
-    void read(std::uint64_t offset, void* data, std::size_t size) const
+    /// The @a size bytes at @a offset, which must lie inside the file.
+    const char* at(std::uint64_t offset, std::uint64_t size) const
     {
         if (offset > mSize || size > mSize - offset) throw std::runtime_error("grid hand-over: truncated");
-        char* p = static_cast<char*>(data);
-        while (size > 0) {
-            const ssize_t n = ::pread(mFd, p, size, off_t(offset));
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) throw std::runtime_error("grid hand-over: truncated");
-            p += n;
-            offset += std::uint64_t(n);
-            size -= std::size_t(n);
-        }
+        return mBytes + offset;
     }
+    void read(std::uint64_t offset, void* data, std::size_t size) const { std::memcpy(data, at(offset, size), size); }
 
     /// Give the memory of bytes already copied in back to the system.
     void release(std::uint64_t offset, std::uint64_t size) const
@@ -123,6 +130,7 @@ public:
 private:
     int mFd;
     std::uint64_t mSize = 0;
+    const char* mBytes = nullptr;
 };
 
 /// Reads fields in order from a record already in memory.
@@ -311,36 +319,33 @@ readTree(const Reader& r, std::uint64_t offset, GridT& grid)
     std::vector<std::unique_ptr<typename N::Lower>> lowers(lowerCount);
     std::vector<std::uint64_t> parent(lowerCount);
     parallelFor(tbb::blocked_range<std::uint64_t>(0, upperCount), [&](const tbb::blocked_range<std::uint64_t>& range) {
-        std::vector<char> record(N::kUpper);
         for (std::uint64_t i = range.begin(); i < range.end(); ++i) {
-            r.read(uppersAt + i * N::kUpper, record.data(), record.size());
-            Fields f(record.data());
+            Fields f(r.at(uppersAt + i * N::kUpper, N::kUpper));
             uppers[i] = std::make_unique<typename N::Upper>(coordOf(f), background);
             readTable(f, *uppers[i], background);
         }
     });
     // Each lower node with its leaves, which follow one another in the file.
     parallelFor(tbb::blocked_range<std::uint64_t>(0, lowerCount), [&](const tbb::blocked_range<std::uint64_t>& range) {
-        std::vector<char> record(N::kLower), leafRecords;
         for (std::uint64_t i = range.begin(); i < range.end(); ++i) {
-            r.read(lowersAt + i * N::kLower, record.data(), record.size());
-            Fields f(record.data());
+            Fields f(r.at(lowersAt + i * N::kLower, N::kLower));
             parent[i] = f.template value<std::uint64_t>();
             if (parent[i] >= upperCount) throw std::runtime_error("grid hand-over: a lower node without its parent");
             auto lower = std::make_unique<typename N::Lower>(coordOf(f), background);
             readTable(f, *lower, background);
             const std::uint64_t first = f.template value<std::uint64_t>(), count = f.template value<std::uint64_t>();
             if (first > leafCount || count > leafCount - first) throw std::runtime_error("grid hand-over: leaves out of range");
-            leafRecords.resize(count * N::kLeaf);
-            r.read(leavesAt + first * N::kLeaf, leafRecords.data(), leafRecords.size());
+            const char* leafRecords = r.at(leavesAt + first * N::kLeaf, count * N::kLeaf);
             for (std::uint64_t k = 0; k < count; ++k) {
-                Fields lf(leafRecords.data() + k * N::kLeaf);
-                auto* leaf = new typename N::Leaf(coordOf(lf), background);
+                Fields lf(leafRecords + k * N::kLeaf);
+                // Why PartialCreate: the buffer is allocated unfilled (data() allocates it),
+                // since every value is copied over it; a filled one cost a memset a leaf.
+                auto* leaf = new typename N::Leaf(openvdb::PartialCreate(), coordOf(lf), background);
                 leaf->setValueMask(lf.template mask<typename N::Leaf::NodeMaskType>());
                 std::memcpy(static_cast<void*>(leaf->buffer().data()), lf.here(), N::Leaf::SIZE * sizeof(Value));
                 lower->addLeaf(leaf);
             }
-            r.release(leavesAt + first * N::kLeaf, leafRecords.size());
+            r.release(leavesAt + first * N::kLeaf, count * N::kLeaf);
             lowers[i] = std::move(lower);
         }
     });
@@ -348,10 +353,8 @@ readTree(const Reader& r, std::uint64_t offset, GridT& grid)
     typename N::Root& root = grid.tree().root();
     for (std::uint64_t i = 0; i < lowerCount; ++i) uppers[parent[i]]->addChild(lowers[i].release());
     for (auto& u : uppers) root.addChild(u.release());
-    std::vector<char> record(N::kRootTile);
     for (std::uint64_t i = 0; i < rootTiles; ++i) {
-        r.read(tilesAt + i * N::kRootTile, record.data(), record.size());
-        Fields f(record.data());
+        Fields f(r.at(tilesAt + i * N::kRootTile, N::kRootTile));
         const openvdb::Coord c = coordOf(f);
         const Value v = f.template value<Value>();
         root.addTile(c, v, f.template value<std::uint8_t>() != 0);

@@ -123,10 +123,11 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, SimdMo
     const auto t1 = Clock::now();
     control.check();
     // A cancelled render skips its remaining rows, then throws below.
+    const openvdb::math::MapBase& indexToWorld = *grid.transform().baseMap();
     forEachPixelRow(image.window, control, [&](int x0, int j, int x1, RenderStats&) {
         Tracer& tracer = tracers.local();
         for (int i = x0; i < x1; ++i) {
-            tracer.tracePixel(medium, camera->getRay(std::size_t(i), std::size_t(j)), grid, image.pixel(i, j));
+            tracer.tracePixel(medium, camera->getRay(std::size_t(i), std::size_t(j)), indexToWorld, image.pixel(i, j));
         }
         tracer.flush(medium);
     });

@@ -368,12 +368,14 @@ struct Tracer {
 
     /// @brief Render one pixel from its world camera ray into @a px (RGBA, left 0 on a miss):
     /// its alpha now, its colour at the next flush.
-    void tracePixel(const Medium& m, const Ray& worldRay, const openvdb::FloatGrid& grid, float* px)
+    /// @a indexToWorld is the grid's map: Ray::worldToIndex(grid) without the shared pointer
+    /// that grid.transform().baseMap() copies (and releases) at every ray.
+    void tracePixel(const Medium& m, const Ray& worldRay, const openvdb::math::MapBase& indexToWorld, float* px)
     {
         ++stats.rays;
         // The camera ray goes to index space once; all times below are index times.
         // What the intersector's setIndexRay does (the clip), then its hits.
-        primaryRay = worldRay.worldToIndex(grid);
+        primaryRay = worldRay.applyInverseMap(indexToWorld);
         if (!primaryRay.clip(box)) return;
         ++stats.raysHit;
         if (occupancy) {

@@ -1,7 +1,7 @@
 /// @file launcher_cli_test.cpp
 /// @brief The `zeta` launcher (src/cli/launcher.cpp): it runs the command line proper with
-/// its arguments, adds glibc's huge-page tunable to the caller's tunables and keeps a
-/// choice the caller made; without the command line it says so in one line.
+/// its arguments, adds glibc's huge-page and heap-padding tunables to the caller's tunables and
+/// keeps a choice the caller made; without the command line it says so in one line.
 
 #include "support/cli_runner.h"
 #include "support/test_volumes.h"
@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace zeta::test {
 namespace launcher_cli_test {
@@ -40,7 +41,7 @@ TEST(Launcher, RunsTheCommandLineWithHugePagesAndTheArguments)
     const LauncherCopy copy(true);
     const RunResult r = runProgram("/usr/bin/env", {"-u", "GLIBC_TUNABLES", copy.launcher, "info", "a b.vdb"});
     expectSuccess(r);
-    EXPECT_EQ(r.out, "tunables=glibc.malloc.hugetlb=1 args=info a b.vdb\n") << r;
+    EXPECT_EQ(r.out, "tunables=glibc.malloc.hugetlb=1:glibc.malloc.top_pad=33554432 args=info a b.vdb\n") << r;
 }
 
 TEST(Launcher, AddsHugePagesToTheCallersTunables)
@@ -48,16 +49,23 @@ TEST(Launcher, AddsHugePagesToTheCallersTunables)
     const LauncherCopy copy(true);
     const RunResult r = runProgram("/usr/bin/env", {"GLIBC_TUNABLES=glibc.malloc.check=3", copy.launcher, "--version"});
     expectSuccess(r);
-    EXPECT_EQ(r.out, "tunables=glibc.malloc.check=3:glibc.malloc.hugetlb=1 args=--version\n") << r;
+    EXPECT_EQ(r.out, "tunables=glibc.malloc.check=3:glibc.malloc.hugetlb=1:glibc.malloc.top_pad=33554432 args=--version\n")
+        << r;
 }
 
-TEST(Launcher, KeepsTheCallersChoiceOfHugePages)
+TEST(Launcher, KeepsTheCallersChoiceOfHugePagesAndPadding)
 {
     const LauncherCopy copy(true);
-    for (const std::string tunables : {"glibc.malloc.hugetlb=0", "glibc.malloc.check=3:glibc.malloc.hugetlb=0"}) {
-        const RunResult r = runProgram("/usr/bin/env", {"GLIBC_TUNABLES=" + tunables, copy.launcher, "info"});
+    const std::pair<std::string, std::string> cases[] = {
+        {"glibc.malloc.hugetlb=0", "glibc.malloc.hugetlb=0:glibc.malloc.top_pad=33554432"},
+        {"glibc.malloc.check=3:glibc.malloc.hugetlb=0", "glibc.malloc.check=3:glibc.malloc.hugetlb=0:glibc.malloc.top_pad=33554432"},
+        {"glibc.malloc.top_pad=0", "glibc.malloc.top_pad=0:glibc.malloc.hugetlb=1"},
+        {"glibc.malloc.top_pad=0:glibc.malloc.hugetlb=0", "glibc.malloc.top_pad=0:glibc.malloc.hugetlb=0"},
+    };
+    for (const auto& [given, passed] : cases) {
+        const RunResult r = runProgram("/usr/bin/env", {"GLIBC_TUNABLES=" + given, copy.launcher, "info"});
         expectSuccess(r);
-        EXPECT_EQ(r.out, "tunables=" + tunables + " args=info\n") << r;
+        EXPECT_EQ(r.out, "tunables=" + passed + " args=info\n") << r;
     }
 }
 
