@@ -22,9 +22,15 @@ sampleBoxPointsLanes(const BoxSamplePoints& p, double* out)
     double t[N];
     for (int i = 0; i < p.n; i += N) {
         const int m = p.n - i < N ? p.n - i : N;  // not std::min: no library code in these units
-        // Lanes past the points sit at the last one.
-        for (int l = 0; l < N; ++l) t[l] = p.t[i + (l < m ? l : m - 1)];
-        const D time = L::load(t);
+        // Lanes past the points sit at the last one. Why full groups load the times in place:
+        // a vector load of scalars stored just before cannot take them from the store buffer
+        // and waits for them to reach the cache (measured: a tenth of this kernel's time).
+        const double* times = p.t + i;
+        if (m < N) {
+            for (int l = 0; l < N; ++l) t[l] = p.t[i + (l < m ? l : m - 1)];
+            times = t;
+        }
+        const D time = L::load(times);
         const D px = L::add(ex, L::mul(dx, time)), py = L::add(ey, L::mul(dy, time)), pz = L::add(ez, L::mul(dz, time));
         const BoxCells<L> cells = boxCells<L>(p.table, px, py, pz, L::firstLanes(m));
         const I entry = L::gatherInt(p.table.entries, cells.slot, cells.inside);
