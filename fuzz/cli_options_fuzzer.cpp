@@ -1,9 +1,11 @@
 /// @file cli_options_fuzzer.cpp
 /// @brief libFuzzer: the input as a command line (arguments split at newlines) for
-/// `zeta render`, parsed and turned into a render job, which is validated but not rendered.
+/// `zeta render`, parsed (empty values refused, as main refuses them) and turned into a render
+/// job, which is validated but not rendered.
 /// CLI11's parse errors and InputErrors are the answers; anything else escaping is a find.
 
 #include "cli/commands.h"
+#include "cli/parse_errors.h"
 #include "zeta/error.h"
 
 #include <CLI/CLI.hpp>
@@ -34,6 +36,8 @@ LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
     const auto parsed = zeta::cli::addRenderJobParser(app);
     try {
         app.parse(int(argv.size()), argv.data());
+        // What main refuses before any work, as it refuses it.
+        if (!zeta::cli::emptyValueError(app).empty()) return 0;
         parsed();
     } catch (const CLI::Error&) {
     } catch (const zeta::InputError&) {

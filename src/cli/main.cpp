@@ -43,6 +43,10 @@ main(int argc, char** argv)
         std::cerr << "zeta: error: " << zeta::cli::explainParseError(app, e, argc, argv) << "\n";
         return 2;
     }
+    if (const std::string empty = zeta::cli::emptyValueError(app); !empty.empty()) {
+        std::cerr << "zeta: error: " << empty << "\n";
+        return 2;
+    }
 
     // A damaged file must not crash zeta: its first read runs in a child of a reader process,
     // forked here while zeta has one thread (see SandboxedReader).

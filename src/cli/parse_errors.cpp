@@ -66,6 +66,23 @@ firstUnexpected(const CLI::App& app, const CLI::App* cmd)
 
 } // namespace
 
+std::string
+emptyValueError(const CLI::App& app)
+{
+    for (const CLI::Option* o : app.get_options()) {
+        // A flag takes no value: its results are CLI11's own.
+        if (o->get_expected_min() == 0) continue;
+        for (const std::string& value : o->results()) {
+            if (value.empty()) return o->get_name() + " '': an empty value (give one, or leave the option out)";
+        }
+    }
+    for (const CLI::App* sub : app.get_subcommands()) {
+        const std::string error = emptyValueError(*sub);
+        if (!error.empty()) return error;
+    }
+    return "";
+}
+
 std::size_t
 editDistance(const std::string& a, const std::string& b)
 {

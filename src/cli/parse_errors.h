@@ -13,6 +13,10 @@ namespace zeta::cli {
 /// @a app: "unknown option --stpe (did you mean --step?); see zeta render --help".
 std::string explainParseError(const CLI::App& app, const CLI::ParseError& error, int argc, const char* const* argv);
 
+/// @brief The one line for an option of @a app (or of the subcommand it ran) given an empty
+/// value (`--simd ""`), which zeta would otherwise read as the option not given; "" if none.
+std::string emptyValueError(const CLI::App& app);
+
 /// Levenshtein distance between @a a and @a b (insertions, deletions, substitutions).
 std::size_t editDistance(const std::string& a, const std::string& b);
 

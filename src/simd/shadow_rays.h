@@ -5,8 +5,10 @@
 /// nothing else.
 ///
 /// Each lane holds one ray and steps its own lattice k = k0, k0 + 1, ... while k h <= t1; a
-/// lane whose ray ends (or passes the depth limit) takes the next ray of the list, so the
-/// lanes stay full whatever the rays' lengths. Per ray the kernel sums, in lattice order,
+/// lane whose ray ends (or passes the depth limit) waits for the group's last ray, and then
+/// every lane takes the next ray of the list, so that a group's rays (consecutive lit samples)
+/// cross the same bricks (on smoke1 the lanes hold a ray in their lattice 88% of the
+/// iterations). Per ray the kernel sums, in lattice order,
 /// d h / (1 + k h gain) over the samples whose density d (BoxSampler's float arithmetic on
 /// the brick's corners) reaches the cutoff, and only at lattice points whose block is
 /// occupied (a leaf or an active tile): what Tracer::shadowTransmittance sums one ray at a

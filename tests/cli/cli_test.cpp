@@ -395,6 +395,11 @@ const std::vector<BadOptionCase> kBadOptions{
     {"ShadowMapWithTheVdbRenderModel", {"--model", "vdb_render", "--shadows", "map"},
      "--shadows: map is not a mode of --model vdb_render: give exact or cache"},
     {"OptionWithoutValue", {"--step"}, "--step"},
+    {"EmptySimd", {"--simd", ""}, "--simd '': an empty value (give one, or leave the option out)"},
+    {"EmptyZeta", {"--zeta", ""}, "--zeta '': an empty value"},
+    {"EmptyStep", {"--step", ""}, "--step"},
+    {"EmptySimdWithTheVdbRenderModel", {"--model", "vdb_render", "--simd", ""}, "--simd '': an empty value"},
+    {"EmptyAov", {"--aov", ""}, "--aov '': an empty value"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Values, CliBadOption, ::testing::ValuesIn(kBadOptions),
