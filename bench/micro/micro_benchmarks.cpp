@@ -1,7 +1,7 @@
 /// @file micro_benchmarks.cpp
 /// @brief Google Benchmark micro-benchmarks of the inner pieces: the span walk, the density
-/// samplers, the telescoped density sums (scalar and SIMD), vdb_render's shadow rays in SIMD
-/// lanes and the opacity table. Not tests:
+/// samplers, the telescoped density sums (scalar and SIMD), vdb_render's primary samples and
+/// shadow rays in SIMD lanes and the opacity table. Not tests:
 /// tools/bench.sh runs them.
 ///
 ///   build/bench/zeta_micro_bench [--benchmark_filter=REGEX]
@@ -30,6 +30,7 @@
 #include <x86intrin.h>
 #include <openvdb/tools/Interpolation.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -248,6 +249,88 @@ BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 }
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
+
+/// The entry of @a table for the block of index point @a p's cell, -1 outside the table.
+std::int32_t
+entryOfCell(const zeta::BrickTable& table, const Vec3d& p)
+{
+    int b[3];
+    for (int a = 0; a < 3; ++a) {
+        b[a] = (int(std::floor(p[a])) >> 3) - table.origin[a];
+        if (b[a] < 0 || b[a] >= table.dim[a]) return -1;
+    }
+    return table.entries[(std::int64_t(b[0]) * table.dim[1] + b[1]) * table.dim[2] + b[2]];
+}
+
+/// @brief vdb_render's primary samples (--model vdb_render) in SIMD lanes: BoxSampler's value
+/// every voxel along every fixture ray, in the runs of points whose cell's brick is filled
+/// (the spans the tracer samples), 16 points a call as the tracer passes them; cycles per sample.
+void
+BM_BoxSamples_Simd(benchmark::State& state, zeta::SimdMode form)
+{
+    if (!zeta::simdSupported(form)) {
+        state.SkipWithError("this CPU lacks the instructions");
+        return;
+    }
+    Fixture& f = Fixture::get();
+    const openvdb::FloatGrid& grid = f.volume->grid();
+    const zeta::LeafBricks bricks(grid.tree());
+    zeta::BrickVoxels fill(bricks);
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+        float v[8];
+        fill.stencil(leaf->origin(), v);
+    }
+    const zeta::BrickTable table = bricks.table();
+    constexpr int kChunk = 16;
+    struct Run {
+        const BoxRay* ray;
+        std::vector<double> t;
+    };
+    std::vector<Run> runs;
+    std::size_t points = 0;
+    for (const BoxRay& r : f.rays) {
+        Run run{&r, {}};
+        for (double t = 0.5; t < r.length; t += 1.0) {
+            if (entryOfCell(table, r.entry + r.dir * t) >= 0) {
+                run.t.push_back(t);
+            } else if (!run.t.empty()) {
+                points += run.t.size();
+                runs.push_back(std::move(run));
+                run = Run{&r, {}};
+            }
+        }
+        if (!run.t.empty()) {
+            points += run.t.size();
+            runs.push_back(std::move(run));
+        }
+    }
+    const zeta::SampleBoxPoints sample = zeta::sampleBoxPointsFor(form);
+    std::vector<double> d(kChunk);
+    double sum = 0.0;
+    std::uint64_t ticks = 0;
+    for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
+        for (const Run& run : runs) {
+            const BoxRay& r = *run.ray;
+            for (std::size_t i = 0; i < run.t.size(); i += kChunk) {
+                const int n = int(std::min<std::size_t>(kChunk, run.t.size() - i));
+                const zeta::BoxSamplePoints p{table, {r.entry[0], r.entry[1], r.entry[2]}, {r.dir[0], r.dir[1], r.dir[2]},
+                                              run.t.data() + i, n};
+                if (sample(p, d.data()) != n) {
+                    state.SkipWithError("a point met a block the table cannot serve");
+                    return;
+                }
+                sum += d[0];
+            }
+        }
+        ticks += __rdtsc() - t0;
+    }
+    benchmark::DoNotOptimize(sum);
+    state.counters["cycles/sample"] = double(ticks) / (double(state.iterations()) * double(points));
+    state.counters["samples"] = double(points);
+}
+BENCHMARK_CAPTURE(BM_BoxSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BoxSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
 
 /// @brief vdb_render's shadow rays (--model vdb_render) in SIMD lanes: a ray toward the light
 /// (0.3, 0.3, 0) from every voxel step of every fixture ray where the density reaches the
