@@ -250,6 +250,20 @@ BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
 
+/// The grid's bricks made without extra blocks (the vdb_render model's table), every leaf's
+/// filled beforehand, so that the lanes never hand a sample back.
+std::unique_ptr<zeta::LeafBricks>
+filledBricks(const openvdb::FloatGrid& grid)
+{
+    auto bricks = std::make_unique<zeta::LeafBricks>(grid.tree());
+    zeta::BrickVoxels fill(*bricks);
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+        float v[8];
+        fill.stencil(leaf->origin(), v);
+    }
+    return bricks;
+}
+
 /// The entry of @a table for the block of index point @a p's cell, -1 outside the table.
 std::int32_t
 entryOfCell(const zeta::BrickTable& table, const Vec3d& p)
@@ -274,13 +288,8 @@ BM_BoxSamples_Simd(benchmark::State& state, zeta::SimdMode form)
     }
     Fixture& f = Fixture::get();
     const openvdb::FloatGrid& grid = f.volume->grid();
-    const zeta::LeafBricks bricks(grid.tree());
-    zeta::BrickVoxels fill(bricks);
-    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
-        float v[8];
-        fill.stencil(leaf->origin(), v);
-    }
-    const zeta::BrickTable table = bricks.table();
+    const std::unique_ptr<zeta::LeafBricks> bricks = filledBricks(grid);
+    const zeta::BrickTable table = bricks->table();
     constexpr int kChunk = 16;
     struct Run {
         const BoxRay* ray;
@@ -345,12 +354,7 @@ BM_ShadowRays_Simd(benchmark::State& state, zeta::SimdMode form)
     }
     Fixture& f = Fixture::get();
     const openvdb::FloatGrid& grid = f.volume->grid();
-    const zeta::LeafBricks bricks(grid.tree());
-    zeta::BrickVoxels fill(bricks);
-    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
-        float v[8];
-        fill.stencil(leaf->origin(), v);
-    }
+    const std::unique_ptr<zeta::LeafBricks> bricks = filledBricks(grid);
     constexpr double kStep = 3.0, kGain = 0.2, kCutoff = 0.005;
     const Vec3d light = Vec3d(0.3, 0.3, 0.0).unit();
     const openvdb::CoordBBox box = zeta::intersectorBox(grid.tree());
@@ -364,7 +368,7 @@ BM_ShadowRays_Simd(benchmark::State& state, zeta::SimdMode form)
             rays.push_back(zeta::ShadowRay{{p[0], p[1], p[2]}, std::ceil(ray.t0() / kStep), ray.t1()});
         }
     }
-    const zeta::ShadowLight s{bricks.table(), {light[0], light[1], light[2]}, kStep, kGain, kCutoff,
+    const zeta::ShadowLight s{bricks->table(), {light[0], light[1], light[2]}, kStep, kGain, kCutoff,
                               std::log(kCutoff / 3.0) / (2.0 * -1.6)};
     const zeta::MarchShadowRays march = zeta::marchShadowRaysFor(form);
     std::vector<double> depth(rays.size());
