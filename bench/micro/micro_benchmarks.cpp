@@ -236,14 +236,20 @@ BM_SumSamples_Scalar(benchmark::State& state)
 }
 BENCHMARK(BM_SumSamples_Scalar)->Unit(benchmark::kMillisecond);
 
+/// Marks @a state skipped where the CPU lacks @a form's instructions; returns whether it did.
+bool
+skipWithout(zeta::SimdMode form, benchmark::State& state)
+{
+    if (zeta::simdSupported(form)) return false;
+    state.SkipWithError("this CPU lacks the instructions");
+    return true;
+}
+
 /// The same sums in SIMD lanes (BrickRunSampler), where the CPU has the form.
 void
 BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 {
-    if (!zeta::simdSupported(form)) {
-        state.SkipWithError("this CPU lacks the instructions");
-        return;
-    }
+    if (skipWithout(form, state)) return;
     zeta::BrickRunSampler s(*Fixture::get().bricks, zeta::sumBrickRunFor(form));
     sumRays(state, s);
 }
@@ -282,10 +288,7 @@ entryOfCell(const zeta::BrickTable& table, const Vec3d& p)
 void
 BM_BoxSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 {
-    if (!zeta::simdSupported(form)) {
-        state.SkipWithError("this CPU lacks the instructions");
-        return;
-    }
+    if (skipWithout(form, state)) return;
     Fixture& f = Fixture::get();
     const openvdb::FloatGrid& grid = f.volume->grid();
     const std::unique_ptr<zeta::LeafBricks> bricks = filledBricks(grid);
@@ -348,10 +351,7 @@ BENCHMARK_CAPTURE(BM_BoxSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benc
 void
 BM_ShadowRays_Simd(benchmark::State& state, zeta::SimdMode form)
 {
-    if (!zeta::simdSupported(form)) {
-        state.SkipWithError("this CPU lacks the instructions");
-        return;
-    }
+    if (skipWithout(form, state)) return;
     Fixture& f = Fixture::get();
     const openvdb::FloatGrid& grid = f.volume->grid();
     const std::unique_ptr<zeta::LeafBricks> bricks = filledBricks(grid);
