@@ -301,19 +301,15 @@ BM_BoxSamples_Simd(benchmark::State& state, zeta::SimdMode form)
     std::vector<Run> runs;
     std::size_t points = 0;
     for (const BoxRay& r : f.rays) {
-        Run run{&r, {}};
+        // A point outside the filled bricks ends the ray's current run.
+        runs.push_back(Run{&r, {}});
         for (double t = 0.5; t < r.length; t += 1.0) {
             if (entryOfCell(table, r.entry + r.dir * t) >= 0) {
-                run.t.push_back(t);
-            } else if (!run.t.empty()) {
-                points += run.t.size();
-                runs.push_back(std::move(run));
-                run = Run{&r, {}};
+                runs.back().t.push_back(t);
+                ++points;
+            } else if (!runs.back().t.empty()) {
+                runs.push_back(Run{&r, {}});
             }
-        }
-        if (!run.t.empty()) {
-            points += run.t.size();
-            runs.push_back(std::move(run));
         }
     }
     const zeta::SampleBoxPoints sample = zeta::sampleBoxPointsFor(form);
