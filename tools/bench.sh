@@ -311,12 +311,15 @@ bench_vdb_render_model() {
 
 bench_ea() {
   local size smoke=$assets/smoke1.vdb lit=assets/scenes/smoke_lit.json emit=assets/scenes/smoke_emission.json
+  local fire=assets/scenes/fire_emission.json
   size=$(res 640 480)
   local z=("$zeta" render)
   add_case ea_sparse zeta "${z[@]}" "$smoke" -o "$work/img/ea_sparse.exr" --res "$size" --stats
   add_case ea_scalar zeta "${z[@]}" "$smoke" -o "$work/img/ea_scalar.exr" --res "$size" --simd off --stats
   add_case em_sparse zeta "${z[@]}" "$emit" -o "$work/img/em_sparse.exr" --res "$size" --stats
   add_case em_scalar zeta "${z[@]}" "$emit" -o "$work/img/em_scalar.exr" --res "$size" --simd off --stats
+  add_case fire_sparse zeta "${z[@]}" "$fire" -o "$work/img/fire_sparse.exr" --res "$size" --stats
+  add_case fire_scalar zeta "${z[@]}" "$fire" -o "$work/img/fire_scalar.exr" --res "$size" --simd off --stats
   add_case ea_dense zeta "${z[@]}" "$smoke" -o "$work/img/ea_dense.exr" --res "$size" --dense --stats
   add_case ab_sparse zeta "${z[@]}" "$smoke" -o "$work/img/ab_sparse.exr" --res "$size" --emission 0,0,0 --stats
   add_case ab_dense zeta "${z[@]}" "$smoke" -o "$work/img/ab_dense.exr" --res "$size" --emission 0,0,0 --dense --stats
@@ -328,11 +331,12 @@ bench_ea() {
   add_case lit_exact_same zeta "${z[@]}" "$lit" -o "$work/img/lit_exact_same.exr" --res "$size" --shadow-step 0.5 --stats
   add_case lit_map_same zeta "${z[@]}" "$lit" -o "$work/img/lit_map_same.exr" --res "$size" --shadow-step 0.5 \
     --shadows map --stats
-  run_group "$runs" ea_sparse ea_scalar ea_dense ab_sparse ab_dense em_sparse em_scalar lit_exact lit_cache lit_map \
-    lit_exact_same lit_map_same
+  run_group "$runs" ea_sparse ea_scalar ea_dense ab_sparse ab_dense em_sparse em_scalar fire_sparse fire_scalar \
+    lit_exact lit_cache lit_map lit_exact_same lit_map_same
   check ea_dense agree ea_sparse ea_dense
   check ea_scalar agree ea_sparse ea_scalar
   check em_scalar agree em_sparse em_scalar
+  check fire_scalar agree fire_sparse fire_scalar
   check ab_dense agree ab_sparse ab_dense
   check lit_cache error lit_cache lit_exact
   check lit_map error lit_map lit_exact
@@ -345,6 +349,8 @@ bench_ea() {
   row "$s" "smoke1.vdb $size" "emission–absorption" "zeta --simd off" ea_scalar "" ea_scalar
   row "$s" "smoke_emission.json $size" "emission from the density grid" "zeta sparse" em_sparse em_scalar em_scalar
   row "$s" "smoke_emission.json $size" "emission from the density grid" "zeta --simd off" em_scalar
+  row "$s" "fire_emission.json $size" "emission from a temperature grid (product/sum)" "zeta sparse" fire_sparse fire_scalar fire_scalar
+  row "$s" "fire_emission.json $size" "emission from a temperature grid (product/sum)" "zeta --simd off" fire_scalar
   row "$s" "smoke1.vdb $size" "absorption only (\`--emission 0,0,0\`)" "zeta sparse" ab_sparse ab_dense ab_dense
   row "$s" "smoke1.vdb $size" "absorption only (\`--emission 0,0,0\`)" "zeta --dense" ab_dense
   target "emission–absorption, trilinear, smoke1 $size: primary samples/s per core" rate ea_sparse "" ">=" 100 "M/s" ea_dense

@@ -1,7 +1,7 @@
 /// @file micro_benchmarks.cpp
 /// @brief Google Benchmark micro-benchmarks of the inner pieces: the span walk, the density
-/// samplers, the telescoped density sums (scalar and SIMD), vdb_render's primary samples and
-/// shadow rays in SIMD lanes and the opacity table. Not tests:
+/// samplers, the telescoped density sums and an emitting medium's product/sum (scalar and
+/// SIMD), vdb_render's primary samples and shadow rays in SIMD lanes and the opacity table. Not tests:
 /// tools/bench.sh runs them.
 ///
 ///   build/bench/zeta_micro_bench [--benchmark_filter=REGEX]
@@ -15,6 +15,8 @@
 #include "integrate/optical_table.h"
 #include "integrate/depth_march.h"
 #include "integrate/quadrature.h"
+#include "integrate/value_table.h"
+#include "render/emission_run_medium.h"
 #include "simd/simd_level.h"
 #include "support/tree_voxels.h"
 #include "vdb/brick_run_sampler.h"
@@ -184,38 +186,50 @@ BM_Sampler_Dense(benchmark::State& state)
 }
 BENCHMARK(BM_Sampler_Dense)->Unit(benchmark::kMillisecond);
 
-/// @brief The telescoped march's density sums (depth_march.h's sumSamples) over the lattice
-/// samples, at half a voxel, that each ray's spans hold (as integrateDepth takes them), with
-/// @a sampler; counts samples per second and TSC cycles per sample (the time-stamp counter
-/// ticks at the CPU's nominal rate). The spans' walk is outside the count (BM_SpanWalk).
+/// A run of lattice samples [k0, k1) of one ray inside one of its spans.
+struct SampleRun {
+    zeta::RayLattice ray;
+    std::int64_t k0, k1;
+};
+
+/// The runs of lattice samples, at half a voxel, that the fixture rays' spans hold (as the
+/// marches take them), found once.
+const std::vector<SampleRun>&
+spanRuns()
+{
+    static const std::vector<SampleRun> runs = [] {
+        Fixture& f = Fixture::get();
+        std::vector<SampleRun> out;
+        zeta::SpanWalker walker(*f.topology);
+        for (const BoxRay& r : f.rays) {
+            const zeta::RayLattice ray{r.entry, r.dir, r.length, Fixture::kStepVoxels, 0.5};
+            walker.start(ray.entry, ray.dir, ray.length);
+            std::int64_t next = 0;
+            while (auto span = walker.next()) {
+                const auto [k0, k1] = ray.samplesIn(*span, next, ray.fullSteps());
+                if (k1 > k0) out.push_back(SampleRun{ray, k0, k1});
+                next = k1;
+            }
+        }
+        return out;
+    }();
+    return runs;
+}
+
+/// @brief The telescoped march's density sums (depth_march.h's sumSamples) over spanRuns()
+/// with @a sampler; counts samples per second and TSC cycles per sample (the time-stamp
+/// counter ticks at the CPU's nominal rate). The spans' walk is outside the count (BM_SpanWalk).
 template <typename SamplerT>
 void
 sumRays(benchmark::State& state, SamplerT& sampler)
 {
-    Fixture& f = Fixture::get();
-    // The runs of samples the spans hold, found once.
-    struct Run {
-        zeta::RayLattice ray;
-        std::int64_t k0, k1;
-    };
-    std::vector<Run> runs;
-    zeta::SpanWalker walker(*f.topology);
-    for (const BoxRay& r : f.rays) {
-        const zeta::RayLattice ray{r.entry, r.dir, r.length, Fixture::kStepVoxels, 0.5};
-        walker.start(ray.entry, ray.dir, ray.length);
-        std::int64_t next = 0;
-        while (auto span = walker.next()) {
-            const auto [k0, k1] = ray.samplesIn(*span, next, ray.fullSteps());
-            if (k1 > k0) runs.push_back(Run{ray, k0, k1});
-            next = k1;
-        }
-    }
+    const std::vector<SampleRun>& runs = spanRuns();
     std::int64_t samples = 0;
     double sum = 0.0;
     std::uint64_t ticks = 0;
     for (auto _ : state) {
         const std::uint64_t t0 = __rdtsc();
-        for (const Run& run : runs) {
+        for (const SampleRun& run : runs) {
             std::int64_t taken = 0;
             sum += zeta::sumSamples(sampler, run.ray, run.k0, run.k1, std::numeric_limits<double>::infinity(), taken);
             samples += taken;
@@ -255,6 +269,85 @@ BM_SumSamples_Simd(benchmark::State& state, zeta::SimdMode form)
 }
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
+
+/// @brief The product/sum of an emitting medium (emission_run_medium.h) over spanRuns(): the
+/// density emits through a table that is not linear in it, sigma 0.5 per unit density, the
+/// opacity table of the renderer's default size; each run from T = 1. Through @a march:
+/// marchSamples (SIMD) or the scalar march's sample by sample; cycles per sample.
+template <typename MarchF>
+void
+emitRuns(benchmark::State& state, MarchF&& march)
+{
+    const std::vector<SampleRun>& runs = spanRuns();
+    std::int64_t samples = 0;
+    double sum = 0.0;
+    std::uint64_t ticks = 0;
+    for (auto _ : state) {
+        const std::uint64_t t0 = __rdtsc();
+        for (const SampleRun& run : runs) {
+            zeta::RayResult r;
+            march(run, r);
+            sum += r.C[0] + r.alpha;
+            samples += std::int64_t(r.samples);
+        }
+        ticks += __rdtsc() - t0;
+    }
+    benchmark::DoNotOptimize(sum);
+    state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
+    state.counters["cycles/sample"] = double(ticks) / double(samples);
+}
+
+/// The emitting medium's parts: the emission and opacity tables and the scalar medium.
+struct EmittingMedium {
+    static constexpr double kSigma = 0.5, kMinTransmittance = 1e-6;
+    static constexpr int kTableSize = 4096;
+    zeta::OpticalTable opacity{zeta::TableZeta::kThickStepDepth, kTableSize};
+    zeta::TableZeta zeta{&opacity};
+    zeta::ValueTable<Vec3d> j{0.0, 1.0, 256, [](double v) { return Vec3d(v * v, v, std::sqrt(v)); }};
+
+    zeta::EmissionRunMedium<zeta::EmissionSource::Density, false>::Scalar scalar() const
+    {
+        return {zeta::TrilinearSampler<zeta::BrickVoxels>(zeta::BrickVoxels(*Fixture::get().bricks)),
+                zeta::LinearExtinction<double>{kSigma}, zeta::DensityEmission{&j}, zeta::NoLights{},
+                zeta::ConstantTerms{}, 0.0, Vec3d(0.0)};
+    }
+};
+
+/// The scalar march's product/sum, one sample at a time (--simd off).
+void
+BM_EmissionRun_Scalar(benchmark::State& state)
+{
+    const EmittingMedium e;
+    auto medium = e.scalar();
+    zeta::NoAovs none;
+    emitRuns(state, [&](const SampleRun& run, zeta::RayResult& r) {
+        for (std::int64_t k = run.k0; k < run.k1; ++k) {
+            ++r.samples;
+            if (zeta::detail::marchSample<zeta::RiemannRule>(r, medium, run.ray, k, e.zeta,
+                                                              EmittingMedium::kMinTransmittance, none)) {
+                break;
+            }
+        }
+    });
+}
+BENCHMARK(BM_EmissionRun_Scalar)->Unit(benchmark::kMillisecond);
+
+/// The same product/sum in SIMD lanes, where the CPU has the form.
+void
+BM_EmissionRun_Simd(benchmark::State& state, zeta::SimdMode form)
+{
+    if (skipWithout(form, state)) return;
+    const EmittingMedium e;
+    const zeta::EmissionRun shared =
+        zeta::emissionRunOf(*Fixture::get().bricks, nullptr, e.zeta, &e.j, EmittingMedium::kSigma, Vec3d(0.0));
+    zeta::EmissionRunMedium<zeta::EmissionSource::Density, false> medium(e.scalar(), shared,
+                                                                          zeta::marchEmissionRunFor(form));
+    emitRuns(state, [&](const SampleRun& run, zeta::RayResult& r) {
+        medium.marchSamples<zeta::RiemannRule>(run.ray, run.k0, run.k1, e.zeta, EmittingMedium::kMinTransmittance, r);
+    });
+}
+BENCHMARK_CAPTURE(BM_EmissionRun_Simd, avx2, zeta::SimdMode::Avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EmissionRun_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benchmark::kMillisecond);
 
 /// The grid's bricks made without extra blocks (the vdb_render model's table), every leaf's
 /// filled beforehand, so that the lanes never hand a sample back.

@@ -23,7 +23,8 @@ printStats(const RenderOutput& r)
               << "% of the ray length inside the volume's box\n"
               << "terminated  " << s.terminated << " rays (transmittance below the cut-off)\n"
               << "capped      " << s.cappedRays << " rays at " << kMaxRaySamples << " samples (the per-ray cap)\n"
-              << std::setprecision(3) << "setup       " << s.setupSeconds << " s\n"
+              // A tenth of a millisecond: the render phase of a small frame is tens of them.
+              << std::setprecision(4) << "setup       " << s.setupSeconds << " s\n"
               << "integrate   " << s.seconds << " s on " << s.threads << (s.threads == 1 ? " thread\n" : " threads\n")
               << "rate        " << std::setprecision(1) << s.samplesPerSecond() / 1e6 << " M samples/s\n";
     const auto mib = [](std::uint64_t b) { return double(b) / double(1 << 20); };

@@ -37,6 +37,9 @@ public:
     }
 
     int size() const { return int(mPhi.size()) - 1; }
+    /// The nodes of phi, size() + 1 of them, and the node spacing's inverse (the SIMD kernels' view).
+    const double* phiNodes() const { return mPhi.data(); }
+    double inverseSpacing() const { return mInvH; }
     double maxDepth() const { return mMaxX; }
 
     /// phi(x) = (1 - exp(-x)) / x, with phi(0) = 1.

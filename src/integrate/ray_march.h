@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 namespace zeta {
@@ -151,6 +152,23 @@ addSample(BasicRayResult<SpectrumT>& r, const MediumSample<SpectrumT>& m, const 
     }
 }
 
+/// Sample k of @a ray: the medium there and its step added; true if T fell below
+/// @a minTransmittance (the march stops after it).
+template <typename RuleT, typename MediumT, typename ZetaT, typename AovT>
+ZETA_HOT_INLINE bool
+marchSample(BasicRayResult<typename MediumT::Spectrum>& r, MediumT& medium, const RayLattice& ray, std::int64_t k,
+            const ZetaT& zeta, double minTransmittance, AovT& aov)
+{
+    using SpectrumT = typename MediumT::Spectrum;
+    const double dt = ray.dt;
+    const MediumSample<SpectrumT> m = medium(ray.at(ray.sampleTime(k)));
+    const SpectrumT x = m.sigmaT * dt;
+    SpectrumT omz, z;
+    stepChannels(zeta, x, omz, z);
+    addSample<RuleT, MediumT>(r, m, x, omz, z, double(k) * dt, dt, aov);
+    return maxChannel(r.T) < minTransmittance;
+}
+
 /// n consecutive steps of one medium sample in closed form: what n addSample calls would
 /// give, stopping where they would stop. Returns true if the ray terminated.
 template <typename RuleT, typename MediumT, typename SpectrumT, typename ZetaT, typename AovT>
@@ -250,19 +268,20 @@ integrateRay(const RayLattice& ray, SpansT&& spans, MediumT& medium, const ZetaT
                                                          minTransmittance, aov);
     };
     auto onSamples = [&](std::int64_t k0, std::int64_t k1) {
-        for (std::int64_t k = k0; k < k1; ++k) {
-            const MediumSample<SpectrumT> m = medium(ray.at(ray.sampleTime(k)));
-            const SpectrumT x = m.sigmaT * dt;
-            SpectrumT omz, z;
-            stepChannels(zeta, x, omz, z);
-            detail::addSample<RuleT, MediumT>(r, m, x, omz, z, double(k) * dt, dt, aov);
-            if (maxChannel(r.T) < minTransmittance) {
-                r.samples += std::uint64_t(k - k0 + 1);
-                return true;
+        // A medium that marches whole runs (in SIMD) does; the AOVs need every sample here.
+        if constexpr (!std::remove_cvref_t<AovT>::kEnabled &&
+                      requires { medium.template marchSamples<RuleT>(ray, k0, k1, zeta, minTransmittance, r); }) {
+            return medium.template marchSamples<RuleT>(ray, k0, k1, zeta, minTransmittance, r);
+        } else {
+            for (std::int64_t k = k0; k < k1; ++k) {
+                if (detail::marchSample<RuleT>(r, medium, ray, k, zeta, minTransmittance, aov)) {
+                    r.samples += std::uint64_t(k - k0 + 1);
+                    return true;
+                }
             }
+            r.samples += std::uint64_t(k1 - k0);
+            return false;
         }
-        r.samples += std::uint64_t(k1 - k0);
-        return false;
     };
     const LatticeEnd end = walkLattice(ray, spans, onSpan, onGap, onSamples);
     if (end.stopped) {

@@ -40,6 +40,13 @@ public:
         return mValues[i] + (mValues[i + 1] - mValues[i]) * f;
     }
 
+    /// The nodes, intervals() + 1 of them; the range's low end; the node spacing's inverse
+    /// (the SIMD kernels' view).
+    const T* nodes() const { return mValues.data(); }
+    int intervals() const { return mLast + 1; }
+    double lo() const { return mLo; }
+    double inverseSpacing() const { return mInvH; }
+
 private:
     double mLo = 0.0, mInvH = 1.0;
     int mLast = 0;

@@ -16,6 +16,7 @@
 #include "render/render_budget.h"
 #include "render/shadow_lookup.h"
 #include "simd/brick_run.h"
+#include "simd/emission_run.h"
 #include "vdb/dense_grid.h"
 #include "vdb/leaf_bricks.h"
 #include "vdb/samplers.h"
@@ -69,6 +70,7 @@ struct KernelContext {
     bool wholeRays = false;              ///< sparse path, but gaps are not homogeneous: walk every sample
     SimdMode simd = SimdMode::Off;       ///< the SIMD form the CPU runs (resolved: never Auto)
     SumBrickRun sumBrickRun = nullptr;   ///< its sum over a brick's run of samples; null: scalar
+    MarchEmissionRun marchEmissionRun = nullptr;  ///< its product/sum of an emitting run; null: scalar
     // Numerics.
     double dt = 0.0;                     ///< world step
     double minTransmittance = 1e-6;

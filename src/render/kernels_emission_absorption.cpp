@@ -1,11 +1,29 @@
 #include "integrate/cell_march.h"
 #include "integrate/linear_march.h"
 #include "render/depth_kernel.h"
+#include "render/emission_run_kernel.h"
 #include "render/kernels.h"
+
+#include <optional>
 
 namespace zeta {
 
 namespace {
+
+/// The SIMD product/sum kernel of a grey emitting medium, where the context's path runs it.
+template <typename RuleT, EmissionSource Source>
+std::optional<RenderStats>
+runEmissionRuns(const KernelContext& c, bool constant)
+{
+    if (constant) {
+        using K = EmissionRunKernel<RuleT, Source, true>;
+        if (K::applies(c)) return K::run(c);
+    } else {
+        using K = EmissionRunKernel<RuleT, Source, false>;
+        if (K::applies(c)) return K::run(c);
+    }
+    return std::nullopt;
+}
 
 /// Riemann kernels without lights: each combination of emission, constant term and AOVs, and
 /// a colour grid where there is something for it to tint (emission, or the constant terms'
@@ -30,6 +48,15 @@ runRiemann(const KernelContext& c, const EffectSet& e, bool aovs)
     using Density = std::integral_constant<EmissionKind, EmissionKind::Density>;
     using Yes = std::true_type;
     using No = std::false_type;
+    // A grey emitting medium: in SIMD where the path allows.
+    if constexpr (std::is_same_v<ExtinctionT, LinearExtinction<double>>) {
+        if (e.emission && !e.tint && !aovs) {
+            const std::optional<RenderStats> stats =
+                c.fieldIsDensity ? runEmissionRuns<RiemannRule, EmissionSource::Density>(c, e.constant)
+                                 : runEmissionRuns<RiemannRule, EmissionSource::Field>(c, e.constant);
+            if (stats) return *stats;
+        }
+    }
     // The density grid emitting through the field's table: one sample serves both terms.
     if (e.emission && c.fieldIsDensity && !e.tint) {
         return e.constant ? withAovs(Density{}, Yes{}, No{}) : withAovs(Density{}, No{}, No{});
@@ -109,8 +136,12 @@ runEmissionAbsorption(const KernelContext& c, const EffectSet& e, Quadrature rul
     switch (rule) {
     case Quadrature::Max:
         // Max's rule differs from riemann only in g: an absorption-only scene takes riemann's kernel.
-        if (e.constant || e.emission) return Kernel<MaxRule, LinearExtinction<double>, EmissionKind::None,
-                                                     LightKind::None, true, false>::run(c);
+        if (e.constant || e.emission) {
+            if (!aovs) {
+                if (const auto stats = runEmissionRuns<MaxRule, EmissionSource::None>(c, true)) return *stats;
+            }
+            return Kernel<MaxRule, LinearExtinction<double>, EmissionKind::None, LightKind::None, true, false>::run(c);
+        }
         break;
     case Quadrature::Linear:
         return runGreyConstantSource(c, [&](const RayLattice& ray, auto&& spans, auto& density,

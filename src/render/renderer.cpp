@@ -153,6 +153,7 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     c.sampler = s.sampler;
     c.simd = resolveSimd(s.simd);
     c.sumBrickRun = sumBrickRunFor(c.simd);
+    c.marchEmissionRun = marchEmissionRunFor(c.simd);
     c.dt = s.stepVoxels * volume.minVoxelSize();
     c.minTransmittance = s.minTransmittance;
     c.image = &result.image;

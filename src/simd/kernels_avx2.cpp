@@ -5,6 +5,7 @@
 
 #include "simd/box_samples_kernel.h"
 #include "simd/brick_run_kernel.h"
+#include "simd/emission_run_kernel.h"
 #include "simd/shadow_rays_kernel.h"
 
 namespace zeta {
@@ -13,6 +14,12 @@ BrickRunSum
 sumBrickRunAvx2(const BrickRun& run, double limit)
 {
     return sumBrickRunLanes<Avx2Lanes>(run, limit);
+}
+
+EmissionRunEnd
+marchEmissionRunAvx2(const EmissionRun& run, EmissionRay& ray)
+{
+    return marchEmissionRunLanes<Avx2Lanes>(run, ray);
 }
 
 void

@@ -6,6 +6,7 @@
 
 #include "simd/box_samples_kernel.h"
 #include "simd/brick_run_kernel.h"
+#include "simd/emission_run_kernel.h"
 #include "simd/shadow_rays_kernel.h"
 
 namespace zeta {
@@ -14,6 +15,12 @@ BrickRunSum
 sumBrickRunAvx512(const BrickRun& run, double limit)
 {
     return sumBrickRunLanes<Avx512Lanes>(run, limit);
+}
+
+EmissionRunEnd
+marchEmissionRunAvx512(const EmissionRun& run, EmissionRay& ray)
+{
+    return marchEmissionRunLanes<Avx512Lanes>(run, ray);
 }
 
 void

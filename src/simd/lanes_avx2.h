@@ -112,6 +112,23 @@ struct Avx2Lanes {
         return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
     }
     static void store(double* out, D a) { _mm256_storeu_pd(out, a); }
+
+    // The emission kernel's table reads and scan.
+    static D min(D a, D b) { return _mm256_min_pd(a, b); }
+    static I mini(I a, I b) { return _mm_min_epi32(a, b); }
+    static D toDoubleI(I a) { return _mm256_cvtepi32_pd(a); }
+    /// a > b per lane, false where either is NaN.
+    static unsigned greater(D a, D b) { return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_GT_OQ))); }
+    static D gatherDouble(const double* base, I at) { return _mm256_i32gather_pd(base, at, 8); }
+    /// Lane l takes lane l - 1's value; lane 0 takes 1.
+    static D shiftInOne(D a) { return _mm256_blend_pd(_mm256_permute4x64_pd(a, 0x90), set1(1.0), 1); }
+    /// Lane l: the product of lanes 0 .. l.
+    static D prefixProduct(D a)
+    {
+        a = mul(a, shiftInOne(a));
+        return mul(a, _mm256_permute2f128_pd(a, set1(1.0), 0x02));  // lanes 2, 3 times lanes 0, 1
+    }
+    static double lastLane(D a) { return _mm256_cvtsd_f64(_mm256_permute4x64_pd(a, 0xFF)); }
 };
 
 } // namespace

@@ -91,6 +91,29 @@ struct Avx512Lanes {
     static D zeroPast(D a, int m) { return _mm512_maskz_mov_pd(firstLanes(m), a); }
     static double reduce(D a) { return _mm512_reduce_add_pd(a); }
     static void store(double* out, D a) { _mm512_storeu_pd(out, a); }
+
+    // The emission kernel's table reads and scan.
+    static D min(D a, D b) { return _mm512_min_pd(a, b); }
+    static I mini(I a, I b) { return _mm256_min_epi32(a, b); }
+    static D toDoubleI(I a) { return _mm512_cvtepi32_pd(a); }
+    /// a > b per lane, false where either is NaN.
+    static unsigned greater(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+    static D gatherDouble(const double* base, I at) { return _mm512_i32gather_pd(at, base, 8); }
+    /// Lane l takes lane l - K's value; lanes below K take 1.
+    template <int K>
+    static D shiftIn(D a)
+    {
+        return _mm512_castsi512_pd(_mm512_alignr_epi64(_mm512_castpd_si512(a), _mm512_castpd_si512(set1(1.0)), 8 - K));
+    }
+    static D shiftInOne(D a) { return shiftIn<1>(a); }
+    /// Lane l: the product of lanes 0 .. l.
+    static D prefixProduct(D a)
+    {
+        a = mul(a, shiftIn<1>(a));
+        a = mul(a, shiftIn<2>(a));
+        return mul(a, shiftIn<4>(a));
+    }
+    static double lastLane(D a) { return _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(7), a)); }
 };
 
 } // namespace

@@ -49,14 +49,15 @@ struct Kernels {
     SumBrickRun sum = nullptr;
     MarchShadowRays march = nullptr;
     SampleBoxPoints box = nullptr;
+    MarchEmissionRun emission = nullptr;
 };
 
 Kernels
 kernelsOf(SimdMode resolved)
 {
     switch (resolved) {
-    case SimdMode::Avx512: return {&sumBrickRunAvx512, &marchShadowRaysAvx512, &sampleBoxPointsAvx512};
-    case SimdMode::Avx2: return {&sumBrickRunAvx2, &marchShadowRaysAvx2, &sampleBoxPointsAvx2};
+    case SimdMode::Avx512: return {&sumBrickRunAvx512, &marchShadowRaysAvx512, &sampleBoxPointsAvx512, &marchEmissionRunAvx512};
+    case SimdMode::Avx2: return {&sumBrickRunAvx2, &marchShadowRaysAvx2, &sampleBoxPointsAvx2, &marchEmissionRunAvx2};
     case SimdMode::Auto:
     case SimdMode::Off: break;
     }
@@ -81,6 +82,12 @@ SampleBoxPoints
 sampleBoxPointsFor(SimdMode resolved)
 {
     return kernelsOf(resolved).box;
+}
+
+MarchEmissionRun
+marchEmissionRunFor(SimdMode resolved)
+{
+    return kernelsOf(resolved).emission;
 }
 
 } // namespace zeta

@@ -4,6 +4,7 @@
 
 #include "simd/box_samples.h"
 #include "simd/brick_run.h"
+#include "simd/emission_run.h"
 #include "simd/shadow_rays.h"
 #include "zeta/options.h"
 
@@ -24,5 +25,8 @@ MarchShadowRays marchShadowRaysFor(SimdMode resolved);
 
 /// The BoxSampler values of a resolved mode; nullptr for Off (the scalar path).
 SampleBoxPoints sampleBoxPointsFor(SimdMode resolved);
+
+/// The emitting medium's product/sum of a resolved mode; nullptr for Off (the scalar path).
+MarchEmissionRun marchEmissionRunFor(SimdMode resolved);
 
 } // namespace zeta

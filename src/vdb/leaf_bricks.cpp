@@ -47,18 +47,19 @@ LeafBricks::LeafBricks(const openvdb::FloatTree& tree, const openvdb::MaskTree* 
     if (leaves.size() > maxBrickBytes / (kBrickVoxels * sizeof(float))) return;
 
     // The bricks: one tile per block at level 1 (an internal node's tile spans one leaf).
+    // Why through an accessor: consecutive leaves share their internal nodes, which the tree's
+    // own addTile would find again from the root for each (smoke1: 0.4 ms of its setup).
     mOrigins.reserve(leaves.size());
+    openvdb::tree::ValueAccessor<openvdb::Int32Tree> index(mIndex);
     for (const auto* leaf : leaves) {
-        mIndex.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
+        index.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
         mOrigins.push_back(leaf->origin());
     }
     if (blocks) {
-        openvdb::tree::ValueAccessor<const openvdb::Int32Tree> index(mIndex);
         for (auto leaf = blocks->cbeginLeaf(); leaf; ++leaf) {
             // Blocks already bricked, and uniform ones, need none.
             if (index.getValue(leaf->origin()) != kNoBrick) continue;
-            mIndex.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
-            index.clear();
+            index.addTile(1, leaf->origin(), std::int32_t(mOrigins.size()), true);
             mOrigins.push_back(leaf->origin());
         }
     }

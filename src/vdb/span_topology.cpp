@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -94,6 +95,36 @@ offValueTiles(const std::vector<const NodeT*>& nodes, float background)
     return tiles;
 }
 
+/// @brief The inactive voxels of @a leaf whose value is not @a background.
+/// @details Why a word at a time and not the mask's off iterator: every voxel is compared,
+/// branch-free (the compiler vectorizes the compares), and packed into mask words eight at a
+/// time; the iterator took a branch per inactive voxel (smoke1's 3,117 leaves: 0.7 ms of a
+/// 2.7 ms setup on 2 threads).
+openvdb::FloatTree::LeafNodeType::NodeMaskType
+offValues(const openvdb::FloatTree::LeafNodeType& leaf, float background)
+{
+    using Mask = openvdb::FloatTree::LeafNodeType::NodeMaskType;
+    using Word = Mask::Word;
+    constexpr int kBits = 8 * int(sizeof(Word));
+    const float* v = leaf.buffer().data();
+    const Mask& active = leaf.getValueMask();
+    // Byte b of eight 0/1 bytes times this lands in bit 56 + b, with no carries.
+    constexpr std::uint64_t kGatherBits = 0x0102040810204080ull;
+    Mask off;
+    for (openvdb::Index w = 0; w < Mask::WORD_COUNT; ++w) {
+        std::uint8_t differs[kBits];
+        for (int b = 0; b < kBits; ++b) differs[b] = v[w * kBits + b] != background;
+        Word bits = 0;
+        for (int byte = 0; byte < kBits / 8; ++byte) {
+            std::uint64_t eight;
+            std::memcpy(&eight, differs + 8 * byte, sizeof eight);
+            bits |= Word((eight * kGatherBits) >> 56) << (8 * byte);
+        }
+        off.template getWord<Word>(w) = bits & ~active.template getWord<Word>(w);
+    }
+    return off;
+}
+
 /// @brief Activate in @a mask the inactive values of @a tree that differ from its background:
 /// they are data too. Leaves and internal nodes are searched on all threads.
 void
@@ -110,12 +141,7 @@ addOffValues(openvdb::MaskTree& mask, const openvdb::FloatTree& tree)
     tree.getNodes(leaves);
     std::vector<Leaf::NodeMaskType> off(leaves.size());
     parallelFor(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t n = r.begin(); n < r.end(); ++n) {
-            const float* v = leaves[n]->buffer().data();
-            for (auto it = leaves[n]->getValueMask().beginOff(); it; ++it) {
-                if (v[it.pos()] != background) off[n].setOn(it.pos());
-            }
-        }
+        for (std::size_t n = r.begin(); n < r.end(); ++n) off[n] = offValues(*leaves[n], background);
     });
     for (std::size_t n = 0; n < leaves.size(); ++n) {
         if (off[n].isOff()) continue;
@@ -217,15 +243,28 @@ addBlockApron(openvdb::MaskTree& mask)
     });
     std::vector<openvdb::Coord> origins(leaves.size());
     for (std::size_t n = 0; n < leaves.size(); ++n) origins[n] = leaves[n]->origin();
-    MaskAccessor acc(mask);
     constexpr int kDim = int(Leaf::DIM);
+    auto neighbour = [&](std::size_t n, int k) {
+        return origins[n].offsetBy((k % 3 - 1) * kDim, ((k / 3) % 3 - 1) * kDim, (k / 9 - 1) * kDim);
+    };
+    // Of those, the blocks no leaf or active tile holds yet: probed on all threads (the mask
+    // is only read here), then made leaves on one (two leaves may reach the same block).
+    parallelFor(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        openvdb::tree::ValueAccessor<const openvdb::MaskTree> acc(mask);
+        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+            std::uint32_t missing = 0;
+            for (std::uint32_t bits = reached[n]; bits; bits &= bits - 1) {
+                const openvdb::Coord block = neighbour(n, __builtin_ctz(bits));
+                if (!acc.probeConstLeaf(block) && !acc.isValueOn(block)) missing |= bits & -bits;
+            }
+            reached[n] = missing;
+        }
+    });
+    MaskAccessor acc(mask);
     for (std::size_t n = 0; n < origins.size(); ++n) {
         for (std::uint32_t bits = reached[n]; bits; bits &= bits - 1) {
-            const int k = __builtin_ctz(bits);
-            const openvdb::Coord block =
-                origins[n].offsetBy((k % 3 - 1) * kDim, ((k / 3) % 3 - 1) * kDim, (k / 9 - 1) * kDim);
-            if (acc.probeConstLeaf(block) || acc.isValueOn(block)) continue;
-            acc.touchLeaf(block)->setValuesOn();
+            const openvdb::Coord block = neighbour(n, __builtin_ctz(bits));
+            if (!acc.probeConstLeaf(block)) acc.touchLeaf(block)->setValuesOn();
         }
     }
 }
@@ -287,8 +326,10 @@ SpanTopology::dropMask()
     mMask.reset();
     // Why trim: the tree's hundreds of thousands of small nodes go back to malloc, which
     // would keep their pages; given back to the system, the image buffers allocated next do
-    // not add to the process's peak (the 241 MB cloud at 1920x1080: 529 -> 501 MiB).
-    ::malloc_trim(0);
+    // not add to the process's peak (the 241 MB cloud at 1920x1080: 529 -> 501 MiB). Why not
+    // below kTrimMaskBytes: the trim walks the whole heap (0.4 ms of smoke1's 2.7 ms setup,
+    // for a 0.6 MiB mask), and a mask that small cannot move the peak.
+    if (mMaskBytes >= kTrimMaskBytes) ::malloc_trim(0);
 }
 
 std::size_t

@@ -67,6 +67,9 @@ public:
     std::size_t memoryBytes() const;
 
 private:
+    /// dropMask() gives the heap's free pages back to the system after a mask this large.
+    static constexpr std::size_t kTrimMaskBytes = std::size_t(16) << 20;
+
     SamplerKind mSampler;
     std::vector<const openvdb::FloatGrid*> mGrids;
     openvdb::MaskGrid::Ptr mMask;

@@ -35,19 +35,22 @@ bundledScenes()
     return paths;
 }
 
-/// Renders @a job with each form and the scalar path; expects the same image.
+/// Renders @a job with each form and the scalar path; expects the same image, and where
+/// @a kernel is given, that kernel ("KERNEL, scalar" and "KERNEL, FORM").
 void
-expectFormsMatchScalar(RenderJob job, const std::string& what)
+expectFormsMatchScalar(RenderJob job, const std::string& what, const std::string& kernel = "")
 {
     job.scene.settings.simd = SimdMode::Off;
     const RenderOutput scalar = render(job);
     EXPECT_GT(channelMean(scalar.image, 3), 1e-4) << what << " renders empty";
+    if (!kernel.empty()) EXPECT_EQ(scalar.stats.kernel, kernel + ", scalar") << what;
     for (const SimdMode form : test::simdFormsOfThisCpu()) {
         job.scene.settings.simd = form;
         const RenderOutput simd = render(job);
         const auto d = compareImages(simd.image, scalar.image);
         EXPECT_LE(d.maxAbs, kSimdTolerance) << what << " (" << nameOf(form) << "): " << d.describe();
         EXPECT_EQ(simd.stats.samples, scalar.stats.samples) << what << " (" << nameOf(form) << ")";
+        if (!kernel.empty()) EXPECT_EQ(simd.stats.kernel, kernel + ", " + std::string(nameOf(form))) << what;
     }
 }
 
@@ -87,10 +90,80 @@ TEST_P(SimdRealFile, EveryFormRendersTheScalarImage)
     expectFormsMatchScalar(job, GetParam() + ", absorption over a background");
 }
 
+TEST_P(SimdRealFile, EveryFormRendersTheScalarImageOfAnEmittingMedium)
+{
+    // The product/sum kernel in SIMD (emission_run_kernel.h): the density emitting through a
+    // table that is not linear (its blackbody), and Max's rule with a constant source.
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    RenderJob job;
+    job.scene.volume.file = path;
+    job.scene.volume.fromLevelSet = GetParam().find("levelset") != std::string::npos;
+    job.scene.settings.width = 96;
+    job.scene.settings.height = 72;
+    if (!job.scene.volume.fromLevelSet) {
+        RenderJob hot = job;
+        hot.scene.volume.temperature = hot.scene.volume.density = "density";
+        hot.scene.medium.blackbody = BlackbodyMapping{2500.0, 800.0, 2.0, false};
+        expectFormsMatchScalar(hot, GetParam() + ", the density's blackbody", "product/sum");
+    }
+    job.scene.settings.quadrature = Quadrature::Max;
+    expectFormsMatchScalar(job, GetParam() + ", Max's rule", "product/sum");
+}
+
 INSTANTIATE_TEST_SUITE_P(SharedAssets, SimdRealFile,
                          ::testing::Values("smoke1.vdb", "sphere_levelset.vdb", "cube_levelset.vdb",
                                            "usd_density_heat.vdb"),
                          [](const auto& info) { return info.param.substr(0, info.param.find('.')); });
+
+/// The density and heat file with the heat emitting, as RenderJob reads it.
+RenderJob
+heatEmitting(const std::string& path)
+{
+    RenderJob job;
+    job.scene.volume.file = path;
+    job.scene.volume.density = "density";
+    job.scene.volume.emission = "heat";
+    job.scene.medium.emissionScale = 2.0;
+    job.scene.medium.emissionColor = openvdb::Vec3d(1.0, 0.6, 0.3);
+    job.scene.settings.width = 96;
+    job.scene.settings.height = 72;
+    return job;
+}
+
+TEST(SimdRender, EveryFormRendersTheScalarImageOfAFieldEmitting)
+{
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/usd_density_heat.vdb";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    RenderJob job = heatEmitting(path);
+    expectFormsMatchScalar(job, "the heat emitting", "product/sum");
+    job.scene.medium.source = openvdb::Vec3d(0.3, 0.2, 0.1);
+    job.scene.ambient = openvdb::Vec3d(0.1);
+    job.scene.medium.sigmaS = openvdb::Vec3d(0.5);
+    expectFormsMatchScalar(job, "the heat emitting, a constant source and an ambient", "product/sum");
+    job.scene.volume.emission.reset();
+    job.scene.volume.temperature = "heat";
+    job.scene.medium.blackbody = BlackbodyMapping{3000.0, 500.0, 300.0, false};
+    expectFormsMatchScalar(job, "the heat's blackbody", "product/sum");
+}
+
+TEST(SimdRender, EmittingRunsWithThickStepsOrNoEarlyTerminationMatchTheScalarImage)
+{
+    // Thick steps (x >= ln 2) leave the opacity table: their groups take the scalar medium.
+    // Without early termination T sinks to the flush threshold inside groups.
+    if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
+    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/usd_density_heat.vdb";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+    RenderJob job = heatEmitting(path);
+    job.scene.medium.sigmaA = openvdb::Vec3d(40.0);
+    expectFormsMatchScalar(job, "thick steps", "product/sum");
+    job.scene.settings.minTransmittance = 0.0;
+    expectFormsMatchScalar(job, "thick steps, no early termination", "product/sum");
+    job.scene.medium.sigmaA = openvdb::Vec3d(1.0);
+    expectFormsMatchScalar(job, "no early termination", "product/sum");
+}
 
 TEST(SimdRender, TheWidestFormRunsTheTelescopedKernelOnSmoke)
 {
@@ -161,7 +234,7 @@ TEST(TelescopedKernel, TakesOnlySourcesConstantAlongTheRay)
     EXPECT_EQ(render(job).stats.kernel.rfind("optical depth (telescoped)", 0), 0u) << "the density emitting";
     // The same grid read a second time is another grid: its j / sigma_t is not known constant.
     job.scene.volume.density = "";
-    EXPECT_EQ(render(job).stats.kernel, "product/sum, scalar") << "an emission grid of its own";
+    EXPECT_EQ(render(job).stats.kernel.rfind("product/sum", 0), 0u) << "an emission grid of its own";
 }
 
 } // namespace simd_render_test
