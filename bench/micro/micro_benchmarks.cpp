@@ -216,12 +216,13 @@ spanRuns()
     return runs;
 }
 
-/// @brief The telescoped march's density sums (depth_march.h's sumSamples) over spanRuns()
-/// with @a sampler; counts samples per second and TSC cycles per sample (the time-stamp
-/// counter ticks at the CPU's nominal rate). The spans' walk is outside the count (BM_SpanWalk).
-template <typename SamplerT>
+/// @brief Times @a run over spanRuns(): run(SampleRun) returns the samples it took and adds
+/// what it computed to a sum kept from the optimizer; counts samples per second and TSC
+/// cycles per sample (the time-stamp counter ticks at the CPU's nominal rate). The spans'
+/// walk is outside the count (BM_SpanWalk).
+template <typename RunF>
 void
-sumRays(benchmark::State& state, SamplerT& sampler)
+timeRuns(benchmark::State& state, RunF&& run)
 {
     const std::vector<SampleRun>& runs = spanRuns();
     std::int64_t samples = 0;
@@ -229,16 +230,24 @@ sumRays(benchmark::State& state, SamplerT& sampler)
     std::uint64_t ticks = 0;
     for (auto _ : state) {
         const std::uint64_t t0 = __rdtsc();
-        for (const SampleRun& run : runs) {
-            std::int64_t taken = 0;
-            sum += zeta::sumSamples(sampler, run.ray, run.k0, run.k1, std::numeric_limits<double>::infinity(), taken);
-            samples += taken;
-        }
+        for (const SampleRun& r : runs) samples += run(r, sum);
         ticks += __rdtsc() - t0;
     }
     benchmark::DoNotOptimize(sum);
     state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
     state.counters["cycles/sample"] = double(ticks) / double(samples);
+}
+
+/// The telescoped march's density sums (depth_march.h's sumSamples) with @a sampler.
+template <typename SamplerT>
+void
+sumRays(benchmark::State& state, SamplerT& sampler)
+{
+    timeRuns(state, [&](const SampleRun& run, double& sum) {
+        std::int64_t taken = 0;
+        sum += zeta::sumSamples(sampler, run.ray, run.k0, run.k1, std::numeric_limits<double>::infinity(), taken);
+        return taken;
+    });
 }
 
 /// The scalar stencils of the bricks, one sample at a time (--simd off).
@@ -273,28 +282,17 @@ BENCHMARK_CAPTURE(BM_SumSamples_Simd, avx512, zeta::SimdMode::Avx512)->Unit(benc
 /// @brief The product/sum of an emitting medium (emission_run_medium.h) over spanRuns(): the
 /// density emits through a table that is not linear in it, sigma 0.5 per unit density, the
 /// opacity table of the renderer's default size; each run from T = 1. Through @a march:
-/// marchSamples (SIMD) or the scalar march's sample by sample; cycles per sample.
+/// marchSamples (SIMD) or the scalar march's sample by sample.
 template <typename MarchF>
 void
 emitRuns(benchmark::State& state, MarchF&& march)
 {
-    const std::vector<SampleRun>& runs = spanRuns();
-    std::int64_t samples = 0;
-    double sum = 0.0;
-    std::uint64_t ticks = 0;
-    for (auto _ : state) {
-        const std::uint64_t t0 = __rdtsc();
-        for (const SampleRun& run : runs) {
-            zeta::RayResult r;
-            march(run, r);
-            sum += r.C[0] + r.alpha;
-            samples += std::int64_t(r.samples);
-        }
-        ticks += __rdtsc() - t0;
-    }
-    benchmark::DoNotOptimize(sum);
-    state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
-    state.counters["cycles/sample"] = double(ticks) / double(samples);
+    timeRuns(state, [&](const SampleRun& run, double& sum) {
+        zeta::RayResult r;
+        march(run, r);
+        sum += r.C[0] + r.alpha;
+        return std::int64_t(r.samples);
+    });
 }
 
 /// The emitting medium's parts: the emission and opacity tables and the scalar medium.

@@ -5,6 +5,7 @@
 /// from those (why an unnamed namespace: see brick_run_kernel.h).
 
 #include "core/hot_inline.h"
+#include "simd/brick_lanes.h"
 #include "simd/brick_run.h"
 
 namespace zeta {
@@ -25,7 +26,6 @@ ZETA_HOT_INLINE BoxCells<L>
 boxCells(const BrickTable& table, typename L::D px, typename L::D py, typename L::D pz, typename L::M lanes)
 {
     using D = typename L::D;
-    using I = typename L::I;
     BoxCells<L> c;
     const D fx0 = L::floor(px), fy0 = L::floor(py), fz0 = L::floor(pz);
     c.u = L::sub(px, fx0);
@@ -34,13 +34,7 @@ boxCells(const BrickTable& table, typename L::D px, typename L::D py, typename L
     c.cx = L::toInt(fx0);
     c.cy = L::toInt(fy0);
     c.cz = L::toInt(fz0);
-    const I bx = L::subi(L::shift3(c.cx), L::set1i(table.origin[0]));
-    const I by = L::subi(L::shift3(c.cy), L::set1i(table.origin[1]));
-    const I bz = L::subi(L::shift3(c.cz), L::set1i(table.origin[2]));
-    const I ny = L::set1i(table.dim[1]), nz = L::set1i(table.dim[2]);
-    c.inside = L::andMask(lanes, L::andMask(L::below(bx, L::set1i(table.dim[0])),
-                                            L::andMask(L::below(by, ny), L::below(bz, nz))));
-    c.slot = L::addi(L::mullo(L::addi(L::mullo(bx, ny), by), nz), bz);
+    c.slot = brickSlots<L>(table, c.cx, c.cy, c.cz, lanes, c.inside);
     return c;
 }
 
@@ -52,18 +46,13 @@ ZETA_HOT_INLINE typename L::D
 boxSample(const BrickTable& table, const BoxCells<L>& c, typename L::I entry)
 {
     using F = typename L::F;
-    using I = typename L::I;
-    // Brick strides (LeafBricks::offset): x slowest.
-    constexpr int kX = 81, kY = 9, kBrickVoxels = 729;
-    const I at = L::addi(L::mullo(L::maxi(entry, L::set1i(0)), L::set1i(kBrickVoxels)),
-                         L::addi(L::addi(L::mullo(L::low3(c.cx), L::set1i(kX)), L::mullo(L::low3(c.cy), L::set1i(kY))),
-                                 L::low3(c.cz)));
+    const typename L::I at = cornerOffsets<L>(entry, c.cx, c.cy, c.cz);
     // The corners as +z pairs, (v0, v4), (v1, v5), (v2, v6), (v3, v7).
     F v0, v1, v2, v3, v4, v5, v6, v7;
     L::gatherPairFloat(table.bricks, at, v0, v4);
-    L::gatherPairFloat(table.bricks + kX, at, v1, v5);
-    L::gatherPairFloat(table.bricks + kY, at, v2, v6);
-    L::gatherPairFloat(table.bricks + kX + kY, at, v3, v7);
+    L::gatherPairFloat(table.bricks + kBrickStrideX, at, v1, v5);
+    L::gatherPairFloat(table.bricks + kBrickStrideY, at, v2, v6);
+    L::gatherPairFloat(table.bricks + kBrickStrideX + kBrickStrideY, at, v3, v7);
     const F y0 = L::lerpFloat(L::lerpFloat(v0, v4, c.w), L::lerpFloat(v2, v6, c.w), c.v);
     const F y1 = L::lerpFloat(L::lerpFloat(v1, v5, c.w), L::lerpFloat(v3, v7, c.w), c.v);
     return L::toDouble(L::lerpFloat(y0, y1, c.u));

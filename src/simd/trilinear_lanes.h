@@ -5,6 +5,7 @@
 /// it only from those (why an unnamed namespace: see brick_run_kernel.h).
 
 #include "core/hot_inline.h"
+#include "simd/brick_lanes.h"
 #include "simd/brick_run.h"
 
 namespace zeta {
@@ -34,14 +35,8 @@ template <typename L>
 ZETA_HOT_INLINE typename L::I
 brickEntries(const BrickTable& table, const TrilinearCells<L>& c, typename L::M lanes)
 {
-    using I = typename L::I;
-    const I bx = L::subi(L::shift3(c.cx), L::set1i(table.origin[0]));
-    const I by = L::subi(L::shift3(c.cy), L::set1i(table.origin[1]));
-    const I bz = L::subi(L::shift3(c.cz), L::set1i(table.origin[2]));
-    const I ny = L::set1i(table.dim[1]), nz = L::set1i(table.dim[2]);
-    const auto inside = L::andMask(lanes, L::andMask(L::below(bx, L::set1i(table.dim[0])),
-                                                     L::andMask(L::below(by, ny), L::below(bz, nz))));
-    const I slot = L::addi(L::mullo(L::addi(L::mullo(bx, ny), by), nz), bz);
+    typename L::M inside;
+    const typename L::I slot = brickSlots<L>(table, c.cx, c.cy, c.cz, lanes, inside);
     return L::gatherInt(table.entries, slot, inside);
 }
 
@@ -52,19 +47,14 @@ ZETA_HOT_INLINE typename L::D
 trilinearLanes(const BrickTable& table, const TrilinearCells<L>& c, typename L::I entry)
 {
     using D = typename L::D;
-    using I = typename L::I;
-    // Brick strides (LeafBricks::offset): x slowest.
-    constexpr int kX = 81, kY = 9, kBrickVoxels = 729;
-    const I at = L::addi(L::mullo(L::maxi(entry, L::set1i(0)), L::set1i(kBrickVoxels)),
-                         L::addi(L::addi(L::mullo(L::low3(c.cx), L::set1i(kX)), L::mullo(L::low3(c.cy), L::set1i(kY))),
-                                 L::low3(c.cz)));
+    const typename L::I at = cornerOffsets<L>(entry, c.cx, c.cy, c.cz);
     // The corners v[dx + 2 dy + 4 dz], each +z pair adjacent in the brick and gathered as one
     // 8-byte element: (v0, v4), (v1, v5), (v2, v6), (v3, v7).
     D v0, v1, v2, v3, v4, v5, v6, v7;
     L::gatherPair(table.bricks, at, v0, v4);
-    L::gatherPair(table.bricks + kX, at, v1, v5);
-    L::gatherPair(table.bricks + kY, at, v2, v6);
-    L::gatherPair(table.bricks + kX + kY, at, v3, v7);
+    L::gatherPair(table.bricks + kBrickStrideX, at, v1, v5);
+    L::gatherPair(table.bricks + kBrickStrideY, at, v2, v6);
+    L::gatherPair(table.bricks + kBrickStrideX + kBrickStrideY, at, v3, v7);
     const D x00 = L::lerp(v0, v1, c.fx), x10 = L::lerp(v2, v3, c.fx);
     const D x01 = L::lerp(v4, v5, c.fx), x11 = L::lerp(v6, v7, c.fx);
     const D y0 = L::lerp(x00, x10, c.fy), y1 = L::lerp(x01, x11, c.fy);

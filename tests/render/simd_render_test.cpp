@@ -72,18 +72,25 @@ TEST(SimdRender, EveryFormRendersTheScalarImageOfEveryBundledScene)
     }
 }
 
-class SimdRealFile : public ::testing::TestWithParam<std::string> {};
+class SimdRealFile : public ::testing::TestWithParam<std::string> {
+protected:
+    /// The parameter's file rendered small (a level set as fog).
+    RenderJob job() const
+    {
+        RenderJob job;
+        job.scene.volume.file = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
+        job.scene.volume.fromLevelSet = GetParam().find("levelset") != std::string::npos;
+        job.scene.settings.width = 96;
+        job.scene.settings.height = 72;
+        return job;
+    }
+};
 
 TEST_P(SimdRealFile, EveryFormRendersTheScalarImage)
 {
     if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
-    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
-    RenderJob job;
-    job.scene.volume.file = path;
-    job.scene.volume.fromLevelSet = GetParam().find("levelset") != std::string::npos;
-    job.scene.settings.width = 96;
-    job.scene.settings.height = 72;
+    RenderJob job = this->job();
+    if (!std::filesystem::exists(job.scene.volume.file)) GTEST_SKIP() << job.scene.volume.file << " not found";
     expectFormsMatchScalar(job, GetParam() + ", emission-absorption");
     job.scene.medium.source = openvdb::Vec3d(0.0);
     job.scene.settings.background = openvdb::Vec3d(0.2, 0.5, 1.0);
@@ -95,13 +102,8 @@ TEST_P(SimdRealFile, EveryFormRendersTheScalarImageOfAnEmittingMedium)
     // The product/sum kernel in SIMD (emission_run_kernel.h): the density emitting through a
     // table that is not linear (its blackbody), and Max's rule with a constant source.
     if (test::simdFormsOfThisCpu().empty()) GTEST_SKIP() << "this CPU runs no SIMD form";
-    const std::string path = std::string(ZETA_SHARED_ASSETS) + "/" + GetParam();
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
-    RenderJob job;
-    job.scene.volume.file = path;
-    job.scene.volume.fromLevelSet = GetParam().find("levelset") != std::string::npos;
-    job.scene.settings.width = 96;
-    job.scene.settings.height = 72;
+    RenderJob job = this->job();
+    if (!std::filesystem::exists(job.scene.volume.file)) GTEST_SKIP() << job.scene.volume.file << " not found";
     if (!job.scene.volume.fromLevelSet) {
         RenderJob hot = job;
         hot.scene.volume.temperature = hot.scene.volume.density = "density";
