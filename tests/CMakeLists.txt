@@ -51,6 +51,7 @@ else()
     render/camera_test.cpp
     render/effects_test.cpp
     render/shadow_map_test.cpp
+    vdb_render/vdb_render_camera_test.cpp
     vdb_render/vdb_render_parity_test.cpp
     vdb_render/vdb_render_simd_test.cpp
     accuracy/accuracy_study_test.cpp

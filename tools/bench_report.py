@@ -441,7 +441,7 @@ def main(work, out_path):
         emit("")
         emit("`build/bench/micro/zeta_micro_bench` (Google Benchmark; `cmake --build build --target zeta_micro_bench`): "
              "the span walk, the trilinear samplers (OpenVDB's `BoxSampler` through an accessor, zeta's eight "
-             "accessor lookups, the leaf bricks, the dense array), the telescoped march's density sums over the spans' samples (scalar stencils and each SIMD form) and the opacity table against `expm1`, on "
+             "accessor lookups, the leaf bricks, the dense array), the telescoped march's density sums over the spans' samples (scalar stencils and each SIMD form), an emitting medium's product/sum over the same samples (scalar and each SIMD form), vdb_render's primary samples and shadow rays in SIMD lanes, and the opacity table against `expm1`, on "
              "`assets/smoke1.vdb` along 4096 fixed rays, one thread; cycles are the time-stamp counter's (nominal rate).")
         emit("")
         emit("```")

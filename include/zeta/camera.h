@@ -2,6 +2,8 @@
 /// @file camera.h
 /// @brief Perspective and orthographic cameras in world space.
 
+#include "zeta/image.h"
+
 #include <openvdb/openvdb.h>
 
 #include <optional>
@@ -19,6 +21,13 @@ struct CameraSettings {
     std::optional<double> fovDegrees;
     std::optional<double> orthoWidth;      ///< world width of the view: orthographic camera
 };
+
+/// @brief The EXR camera attributes (ImageCamera) of a camera at @a eye looking along the unit
+/// @a forward, whose image spans eye + forward + [-1, 1] halfRight + [-1, 1] halfUp at distance
+/// 1 (perspective), or eye + [-1, 1] halfRight + [-1, 1] halfUp across the view (orthographic),
+/// halfUp toward the image's top; world units.
+ImageCamera exrCameraOf(const openvdb::Vec3d& eye, const openvdb::Vec3d& forward, const openvdb::Vec3d& halfRight,
+                        const openvdb::Vec3d& halfUp, bool orthographic);
 
 /// A world-space ray: origin and unit direction.
 struct WorldRay {
@@ -46,6 +55,9 @@ public:
     double orthoWidth() const { return mOrthoWidth; }
     /// "perspective eye=(x,y,z) lookat=(...) up=(...) fov=40"
     std::string describe() const;
+    /// The camera as an EXR's standard attributes hold it: pixel (i, j)'s ray maps to NDC
+    /// ((i + 1/2) / W, (j + 1/2) / H).
+    ImageCamera exrCamera() const;
 
 private:
     openvdb::Vec3d mEye, mLookat, mUp;

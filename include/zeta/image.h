@@ -3,7 +3,9 @@
 /// @brief A float RGBA image, row 0 at the top, with the metadata written beside it; it may
 /// hold only a rectangle of a larger image (a render-farm tile).
 
+#include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +25,22 @@ struct PixelRect {
     bool operator==(const PixelRect&) const = default;
 };
 
+/// @brief The camera that made an image, as OpenEXR's standard attributes hold it, so that a
+/// compositor can reproject: matrices for row vectors (p' = p M, Imath's and OpenVDB's
+/// convention), stored row-major.
+struct ImageCamera {
+    /// World to camera space: x to the right and y up in the image, z along the view (OpenEXR's
+    /// left-handed camera space), the eye at the origin.
+    std::array<double, 16> worldToCamera{};
+    /// World to normalized device coordinates: (0, 0) the display window's top-left corner,
+    /// (1, 1) its bottom-right, once x and y are divided by w (1 for an orthographic camera).
+    std::array<double, 16> worldToNDC{};
+    /// OpenEXR's screen window, centred at (0, 0): the image plane's width at distance 1 from
+    /// a perspective camera, in world units for an orthographic one.
+    double screenWindowWidth = 2.0;
+    bool operator==(const ImageCamera&) const = default;
+};
+
 struct Image {
     int width = 0, height = 0;  ///< of the pixels held
     /// Where the held pixels sit in the full image (an EXR's data window inside its display
@@ -36,6 +54,8 @@ struct Image {
     std::vector<std::pair<std::string, std::string>> metadata;
     /// Single-channel AOV layers (name, width*height values), written as EXR channels.
     std::vector<std::pair<std::string, std::vector<float>>> layers;
+    /// The camera, written as the EXR's worldToCamera, worldToNDC and screen window.
+    std::optional<ImageCamera> camera;
 
     Image() = default;
     /// A whole w x h image, zeroed.

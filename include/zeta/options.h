@@ -54,6 +54,10 @@ enum class VdbRenderCamera { Perspective, Orthographic };
 /// What a frame sequence does when an input frame is missing (`--missing`).
 enum class MissingFrames { Error, Skip };
 
+/// @brief How an EXR's blocks of scanlines are compressed: OpenEXR's codecs, lossless (zip,
+/// none, zips, piz) or lossy (dwaa, dwab, which quantize what the eye sees least).
+enum class ExrCompression { Zip, None, Zips, Piz, Dwaa, Dwab };
+
 /// @brief One name of a choice, with the one-line help --help shows for it.
 template <typename E>
 struct Choice {
@@ -143,6 +147,19 @@ struct Choices<MissingFrames> {
     static constexpr std::array<Choice<MissingFrames>, 2> entries{{
         {MissingFrames::Error, "error", "a missing input frame stops the sequence"},
         {MissingFrames::Skip, "skip", "a missing input frame is skipped"},
+    }};
+};
+
+template <>
+struct Choices<ExrCompression> {
+    static constexpr std::string_view option = "exr-compression";
+    static constexpr std::array<Choice<ExrCompression>, 6> entries{{
+        {ExrCompression::Zip, "zip", "lossless: zlib over blocks of 16 scanlines"},
+        {ExrCompression::None, "none", "uncompressed"},
+        {ExrCompression::Zips, "zips", "lossless: zlib scanline by scanline"},
+        {ExrCompression::Piz, "piz", "lossless: wavelet and Huffman coding, for grainy images"},
+        {ExrCompression::Dwaa, "dwaa", "lossy: DCT over blocks of 32 scanlines (DreamWorks)"},
+        {ExrCompression::Dwab, "dwab", "lossy: DCT over blocks of 256 scanlines (DreamWorks)"},
     }};
 };
 

@@ -7,6 +7,7 @@
 /// and directions are in world space. A scene file (scene_file.h) fills this struct; the CLI
 /// builds one from its options; library callers fill it themselves.
 
+#include "zeta/image_io.h"
 #include "zeta/settings.h"
 #include "zeta/transfer_function.h"
 
@@ -84,6 +85,7 @@ struct Choices<Light::Type> {
 struct Output {
     std::string path;
     std::vector<std::string> aovs;  ///< see aov.h for the names
+    ExrFormat exr;                  ///< how an .exr stores its channels (a PNG takes the defaults only)
 };
 
 struct Scene {

@@ -283,6 +283,9 @@ checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>&
             throw InputError("-o " + out.path + ": the output must end in .exr or .png");
         }
         if (!exr && !out.aovs.empty()) throw InputError("--aov: " + out.path + " is a PNG, which holds RGBA only");
+        if (!exr && !(out.exr == ExrFormat{})) {
+            throw InputError(out.path + ": a PNG has no EXR format (half channels, compression)");
+        }
         for (const std::string& input : inputs) {
             std::error_code ec;
             if (std::filesystem::equivalent(out.path, input, ec)) {
@@ -298,7 +301,7 @@ writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
         if (hasExtension(out.path, ".exr")) {
-            writeExr(withLayers(output.image, out.aovs), out.path, output.stats.threads);
+            writeExr(withLayers(output.image, out.aovs), out.path, output.stats.threads, out.exr);
         } else {
             writePng(output.image, out.path);
         }

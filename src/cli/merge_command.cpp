@@ -22,11 +22,18 @@ merge(const std::string& output, const std::vector<std::string>& partPaths)
     if (!hasExtension(output, ".exr")) {
         throw InputError("-o " + output + ": zeta merge writes an .exr");
     }
-    checkOutputs({Output{output, {}}}, partPaths);
+    checkOutputs({Output{output, {}, {}}}, partPaths);
+    // The whole takes the parts' format, which they must share.
+    const ExrFormat format = exrFormatOf(partPaths.front());
     std::vector<Image> parts;
-    for (const std::string& path : partPaths) parts.push_back(readExr(path));
+    for (const std::string& path : partPaths) {
+        if (!(exrFormatOf(path) == format)) {
+            throw InputError(path + ": its channels or compression differ from " + partPaths.front() + "'s");
+        }
+        parts.push_back(readExr(path));
+    }
     const Image whole = mergeParts(parts, partPaths);
-    writeExr(whole, output);
+    writeExr(whole, output, 1, format);
     std::cout << "zeta: merged " << parts.size() << " parts into " << output << " (" << whole.width << "x"
               << whole.height << ")\n";
 }

@@ -28,12 +28,12 @@ namespace {
 struct RenderArgs {
     SceneArgs scene;
     VdbRenderArgs vdb;
-    std::string output, png, model = "zeta", aov;
+    std::string output, png, model = "zeta", aov, exrCompression;
     std::string quadrature, zeta, shadows, simd;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
     std::string crop, tile, frames, framingFrame, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
-    bool skipExisting = false;
+    bool skipExisting = false, exrHalf = false;
 };
 
 /// The comma-separated --aov list.
@@ -79,8 +79,8 @@ toScene(const RenderArgs& a)
         throw InputError("--aov " + a.aov + ": names the layers of -o's EXR; give -o (a scene file's outputs list "
                          "their own \"aovs\")");
     }
-    if (!a.output.empty()) scene.outputs = {Output{a.output, splitList(a.aov)}};
-    if (!a.png.empty()) scene.outputs.push_back(Output{a.png, {}});
+    if (!a.output.empty()) scene.outputs = {Output{a.output, splitList(a.aov), {}}};
+    if (!a.png.empty()) scene.outputs.push_back(Output{a.png, {}, {}});
     if (scene.outputs.empty()) throw InputError("-o: no output given, and the scene file names none");
     s.aovs.clear();
     for (const Output& out : scene.outputs) {
@@ -208,8 +208,8 @@ vdbRenderJob(const RenderArgs& a)
     b.density = a.scene.grid;
     b.sanitize = a.scene.sanitize;
     b.fromLevelSet = a.scene.fromLevelSet;
-    if (!a.output.empty()) job.scene.outputs.push_back(Output{a.output, {}});
-    if (!a.png.empty()) job.scene.outputs.push_back(Output{a.png, {}});
+    if (!a.output.empty()) job.scene.outputs.push_back(Output{a.output, {}, {}});
+    if (!a.png.empty()) job.scene.outputs.push_back(Output{a.png, {}, {}});
     if (job.scene.outputs.empty()) throw InputError("-o: no output given");
     return job;
 }
@@ -267,12 +267,34 @@ runSequence(const RenderArgs& a, const RenderJob& job)
     }());
 }
 
+/// --exr-half and --exr-compression: the format of every EXR output (a scene file's too).
+void
+applyExrFormat(const RenderArgs& a, std::vector<Output>& outputs)
+{
+    if (!a.exrHalf && a.exrCompression.empty()) return;
+    const bool compressionGiven = !a.exrCompression.empty();
+    const ExrCompression compression =
+        compressionGiven ? parseChoice<ExrCompression>("--exr-compression", a.exrCompression) : ExrCompression::Zip;
+    bool exr = false;
+    for (Output& out : outputs) {
+        if (!hasExtension(out.path, ".exr")) continue;
+        exr = true;
+        if (a.exrHalf) out.exr.half = true;
+        if (compressionGiven) out.exr.compression = compression;
+    }
+    if (!exr) {
+        throw InputError(std::string(a.exrHalf ? "--exr-half" : "--exr-compression " + a.exrCompression) +
+                         ": no output is an .exr (" + outputs.front().path + ")");
+    }
+}
+
 /// The job the options describe, validated, before any file is read.
 RenderJob
 jobOf(const RenderArgs& a)
 {
     checkModelOptions(a);
     RenderJob job = parseChoice<Model>("--model", a.model) == Model::VdbRender ? vdbRenderJob(a) : zetaJob(a);
+    applyExrFormat(a, job.scene.outputs);
     if (!a.crop.empty() || !a.tile.empty()) checkPartOutputs(job.scene.outputs);
     validate(job);  // the library's own checks, before any file is read
     return job;
@@ -326,6 +348,12 @@ addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
                     "Layers of the EXR beside RGBA, comma-separated: transmittance, emission, scatter (per light "
                     "too when there are several), depth (half-opacity and mean distance), samples")
         ->type_name("NAME,...")->group(outputs);
+    cmd->add_flag("--exr-half", args->exrHalf,
+                  "Write the EXR's channels as 16-bit halves (11 significant bits; values past 65504 become inf)")
+        ->group(outputs);
+    cmd->add_option("--exr-compression", args->exrCompression,
+                    "The EXR's compression: " + choiceHelp(ExrCompression::Zip))
+        ->type_name(choiceType<ExrCompression>())->group(outputs);
     cmd->add_flag("--stats", args->stats, "Print the effects, rays, samples, spans, skipped length, time and rate")
         ->group(outputs);
     cmd->add_option("--model", args->model, "Optical model: " + choiceHelp(Model::Zeta))

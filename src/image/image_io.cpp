@@ -3,24 +3,66 @@
 #include "zeta/error.h"
 #include "zeta/files.h"
 
+#include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <png.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace zeta {
 
+namespace {
+
+Imf::Compression
+codecOf(ExrCompression c)
+{
+    switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
+    case ExrCompression::Dwab: return Imf::DWAB_COMPRESSION;
+    }
+    return Imf::ZIP_COMPRESSION;
+}
+
+/// A row-major 4x4 as OpenEXR's matrix attributes hold it (floats).
+Imath::M44f
+toM44f(const std::array<double, 16>& m)
+{
+    Imath::M44f f;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) f[r][c] = float(m[4 * r + c]);
+    }
+    return f;
+}
+
+std::array<double, 16>
+fromM44f(const Imath::M44f& f)
+{
+    std::array<double, 16> m;
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) m[4 * r + c] = double(f[r][c]);
+    }
+    return m;
+}
+
+} // namespace
+
 void
-writeExr(const Image& image, const std::string& path, int threads)
+writeExr(const Image& image, const std::string& path, int threads, const ExrFormat& format)
 {
     writeAtomically(path, [&](const std::string& tmp) {
         try {
@@ -29,22 +71,37 @@ writeExr(const Image& image, const std::string& path, int threads)
             const Imath::Box2i display({0, 0}, {image.displayWidth - 1, image.displayHeight - 1});
             const Imath::Box2i data({w.x0, w.y0}, {w.x1 - 1, w.y1 - 1});
             Imf::Header header(display, data);
-            header.compression() = Imf::ZIP_COMPRESSION;
-            for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
-            for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(Imf::FLOAT));
+            header.compression() = codecOf(format.compression);
+            const Imf::PixelType type = format.half ? Imf::HALF : Imf::FLOAT;
+            for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(type));
+            for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(type));
             for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
+            if (image.camera) {
+                Imf::addWorldToCamera(header, toM44f(image.camera->worldToCamera));
+                Imf::addWorldToNDC(header, toM44f(image.camera->worldToNDC));
+                header.screenWindowWidth() = float(image.camera->screenWindowWidth);
+            }
 
+            // The frame buffer holds the file's type: OpenEXR's writer converts none, so half
+            // channels are rounded here (Imath's round to nearest even), into copies.
+            std::vector<std::vector<Imath::half>> halves;
+            auto source = [&](const std::vector<float>& values) -> const char* {
+                if (!format.half) return reinterpret_cast<const char*>(values.data());
+                halves.emplace_back(values.begin(), values.end());
+                return reinterpret_cast<const char*>(halves.back().data());
+            };
+            halves.reserve(1 + image.layers.size());
+            const std::size_t size = format.half ? sizeof(Imath::half) : sizeof(float);
             Imf::FrameBuffer fb;
-            const std::size_t px = 4 * sizeof(float), row = px * image.width;
+            const std::size_t px = 4 * size, row = px * image.width;
             // Slices are addressed from the data window's origin.
             const std::ptrdiff_t origin = std::ptrdiff_t(w.x0) + std::ptrdiff_t(w.y0) * image.width;
-            char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgba.data())) - origin * std::ptrdiff_t(px);
+            char* base = const_cast<char*>(source(image.rgba)) - origin * std::ptrdiff_t(px);
             const char* names[4] = {"R", "G", "B", "A"};
-            for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), px, row));
+            for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(type, base + c * size, px, row));
             for (const auto& [name, values] : image.layers) {
-                char* layerBase = const_cast<char*>(reinterpret_cast<const char*>(values.data())) -
-                                  origin * std::ptrdiff_t(sizeof(float));
-                fb.insert(name, Imf::Slice(Imf::FLOAT, layerBase, sizeof(float), sizeof(float) * image.width));
+                char* layerBase = const_cast<char*>(source(values)) - origin * std::ptrdiff_t(size);
+                fb.insert(name, Imf::Slice(type, layerBase, size, size * image.width));
             }
 
             // Why threads: zlib on a 1920x1080 RGBA image took a tenth of a second on one. The
@@ -58,6 +115,26 @@ writeExr(const Image& image, const std::string& path, int threads)
             throw InputError(path + ": cannot write EXR (" + e.what() + ")");
         }
     });
+}
+
+ExrFormat
+exrFormatOf(const std::string& path)
+{
+    try {
+        const Imf::InputFile file(path.c_str());
+        const Imf::Header& h = file.header();
+        ExrFormat f;
+        const Imf::Channel* r = h.channels().findChannel("R");
+        const auto first = h.channels().begin();
+        if (!r && first != h.channels().end()) r = &first.channel();
+        f.half = r && r->type == Imf::HALF;
+        for (const auto& c : Choices<ExrCompression>::entries) {
+            if (codecOf(c.value) == h.compression()) f.compression = c.value;
+        }
+        return f;
+    } catch (const std::exception& e) {
+        throw InputError(path + ": cannot read EXR (" + e.what() + ")");
+    }
 }
 
 Image
@@ -96,6 +173,11 @@ readExr(const std::string& path)
             if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
                 image.metadata.emplace_back(it.name(), s->value());
             }
+        }
+        const Imf::Header& h = file.header();
+        if (Imf::hasWorldToCamera(h) && Imf::hasWorldToNDC(h)) {
+            image.camera = ImageCamera{fromM44f(Imf::worldToCamera(h)), fromM44f(Imf::worldToNDC(h)),
+                                       double(h.screenWindowWidth())};
         }
         return image;
     } catch (const std::exception& e) {

@@ -37,6 +37,7 @@ mergeParts(const std::vector<Image>& parts, const std::vector<std::string>& name
     const Image& first = parts.front();
     Image whole(first.displayWidth, first.displayHeight);
     whole.metadata = first.metadata;
+    whole.camera = first.camera;
     for (const auto& layer : first.layers) {
         whole.layers.emplace_back(layer.first, std::vector<float>(whole.rgba.size() / 4, 0.0f));
     }

@@ -78,6 +78,49 @@ Camera::ray(int i, int j) const
     return {mEye, d.unitSafe()};
 }
 
+ImageCamera
+exrCameraOf(const openvdb::Vec3d& eye, const openvdb::Vec3d& forward, const openvdb::Vec3d& halfRight,
+            const openvdb::Vec3d& halfUp, bool orthographic)
+{
+    // World to camera: p - eye in the basis (right, up, forward), for row vectors.
+    const double halfWidth = halfRight.length(), halfHeight = halfUp.length();
+    const openvdb::Vec3d axes[3] = {halfRight / halfWidth, halfUp / halfHeight, forward};
+    openvdb::Mat4d toCamera = openvdb::Mat4d::identity();
+    for (int a = 0; a < 3; ++a) {
+        for (int r = 0; r < 3; ++r) toCamera(r, a) = axes[a][r];
+        toCamera(3, a) = -eye.dot(axes[a]);
+    }
+    // Camera to NDC: x' = (1 + x / (z hw)) / 2, y' = (1 - y / (z hh)) / 2 (perspective, w = z),
+    // or the same without z (orthographic, w = 1): row 0 at the top, as the pixels are.
+    openvdb::Mat4d toNdc = openvdb::Mat4d::zero();
+    toNdc(0, 0) = 0.5 / halfWidth;
+    toNdc(1, 1) = -0.5 / halfHeight;
+    toNdc(2, 2) = 1.0;
+    if (orthographic) {
+        toNdc(3, 0) = toNdc(3, 1) = 0.5;
+        toNdc(3, 3) = 1.0;
+    } else {
+        toNdc(2, 0) = toNdc(2, 1) = 0.5;
+        toNdc(2, 3) = 1.0;
+    }
+    const openvdb::Mat4d worldToNdc = toCamera * toNdc;
+    ImageCamera c;
+    for (int r = 0; r < 4; ++r) {
+        for (int k = 0; k < 4; ++k) {
+            c.worldToCamera[4 * r + k] = toCamera(r, k);
+            c.worldToNDC[4 * r + k] = worldToNdc(r, k);
+        }
+    }
+    c.screenWindowWidth = 2.0 * halfWidth;
+    return c;
+}
+
+ImageCamera
+Camera::exrCamera() const
+{
+    return exrCameraOf(mEye, mForward, mRight * mHalfWidth, mUpOrtho * mHalfHeight, orthographic());
+}
+
 std::string
 Camera::describe() const
 {

@@ -397,6 +397,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     sideMemoryOf(result.stats, resources);
     result.stats.effects = effects.describe(scene);
     result.image.metadata = metadataOf(scene, s, c, result, effects);
+    result.image.camera = c.camera.exrCamera();
     return result;
 }
 

@@ -243,14 +243,19 @@ parseOutputs(const Node& n, const fs::path& baseDir)
     std::vector<Output> outputs;
     for (std::size_t i = 0; i < n.value.size(); ++i) {
         const Node o = n.item(i);
-        o.requireObject({"path", "aovs"});
+        o.requireObject({"path", "aovs", "half", "compression"});
         const Node path = o.require("path");
-        Output out{resolve(baseDir, readString(path)), {}};
+        Output out{resolve(baseDir, readString(path)), {}, {}};
         std::string ext = fs::path(out.path).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
         if (ext != ".exr" && ext != ".png") path.fail("expected a .exr or .png file, got " + shown(path.value));
         if (const auto f = o.get("aovs")) out.aovs = readAovs(*f);
         if (ext == ".png" && !out.aovs.empty()) o.failMember("aovs", "a PNG holds RGBA only; AOVs need an .exr output");
+        if (const auto f = o.get("half")) out.exr.half = readBool(*f);
+        if (const auto f = o.get("compression")) out.exr.compression = readChoice<ExrCompression>(*f);
+        for (const char* key : {"half", "compression"}) {
+            if (ext == ".png" && o.get(key)) o.failMember(key, "a PNG has no EXR format; give it to an .exr output");
+        }
         for (std::size_t j = 0; j < outputs.size(); ++j) {
             if (fs::path(outputs[j].path).lexically_normal() == fs::path(out.path).lexically_normal()) {
                 path.fail("the same file as outputs[" + std::to_string(j) + "].path");

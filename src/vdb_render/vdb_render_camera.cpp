@@ -57,4 +57,21 @@ makeVdbRenderCamera(openvdb::tools::Film& film, const openvdb::FloatGrid& grid, 
     return camera;
 }
 
+ImageCamera
+exrCameraOf(const openvdb::tools::BaseCamera& camera, int width, int height, bool orthographic)
+{
+    // Raster positions: (0, 0) the top-left corner of the image, (width, height) the bottom-right.
+    const double w = width, h = height;
+    const auto centre = camera.getRay(0, 0, 0.5 * w, 0.5 * h);
+    const auto right = camera.getRay(0, 0, w, 0.5 * h), top = camera.getRay(0, 0, 0.5 * w, 0.0);
+    const Vec3d forward = centre.dir().unitSafe();
+    if (orthographic) {
+        return zeta::exrCameraOf(centre.eye(), forward, right.eye() - centre.eye(), top.eye() - centre.eye(), true);
+    }
+    // Perspective rays share the eye; each direction, scaled to unit depth along the view,
+    // reaches the image plane at distance 1.
+    auto onPlane = [&](const Vec3d& d) { return d / d.dot(forward) - forward; };
+    return zeta::exrCameraOf(centre.eye(), forward, onPlane(right.dir()), onPlane(top.dir()), false);
+}
+
 } // namespace zeta

@@ -3,6 +3,7 @@
 /// @brief vdb_render's camera: OpenVDB's own PerspectiveCamera or OrthographicCamera,
 /// configured as vdb_render's main.cc does (see vdb_render_model.h).
 
+#include "zeta/camera.h"
 #include "zeta/vdb_render.h"
 
 #include <openvdb/openvdb.h>
@@ -18,5 +19,9 @@ namespace zeta {
 std::unique_ptr<openvdb::tools::BaseCamera> makeVdbRenderCamera(openvdb::tools::Film& film,
                                                                const openvdb::FloatGrid& grid,
                                                                const VdbRenderSettings& s);
+
+/// @brief The EXR camera attributes of @a camera over a @a width x @a height image, from its
+/// rays at the image's centre and at the midpoints of its right and top edges.
+ImageCamera exrCameraOf(const openvdb::tools::BaseCamera& camera, int width, int height, bool orthographic);
 
 } // namespace zeta

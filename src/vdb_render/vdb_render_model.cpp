@@ -76,6 +76,7 @@ renderInArena(const openvdb::FloatGrid& grid, const VdbRenderSettings& s, SimdMo
     // BaseCamera needs a Film for the image size; it only reads its width and height here.
     openvdb::tools::Film film(std::size_t(s.width), std::size_t(s.height));
     const std::unique_ptr<openvdb::tools::BaseCamera> camera = makeVdbRenderCamera(film, grid, s);
+    image.camera = exrCameraOf(*camera, s.width, s.height, s.camera == VdbRenderCamera::Orthographic);
     const openvdb::CoordBBox bbox = intersectorBox(grid.tree());
     const Medium medium = mediumOf(s, grid);
     const LeafBricks bricks(grid.tree());

@@ -10,12 +10,14 @@
 
 #include <openvdb/openvdb.h>
 
+#include <Imath/half.h>
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -400,6 +402,9 @@ const std::vector<BadOptionCase> kBadOptions{
     {"EmptyStep", {"--step", ""}, "--step"},
     {"EmptySimdWithTheVdbRenderModel", {"--model", "vdb_render", "--simd", ""}, "--simd '': an empty value"},
     {"EmptyAov", {"--aov", ""}, "--aov '': an empty value"},
+    {"UnknownExrCompression", {"--exr-compression", "lzw"}, "--exr-compression: lzw is not one of zip, none, zips"},
+    {"EmptyExrCompression", {"--exr-compression", ""}, "--exr-compression '': an empty value"},
+    {"ExrHalfNotABoolean", {"--exr-half=maybe"}, "--exr-half = maybe"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Values, CliBadOption, ::testing::ValuesIn(kBadOptions),
@@ -434,6 +439,75 @@ TEST_F(Cli, OutputWithBadExtensionIsRefused)
     expectRefusal(render(in, {"--png", outDir() + "/preview.jpg"}), "--png");
     expectRefusal(render(in, {"--png", outDir() + "/b.png"}, outDir() + "/a.png"), "give one PNG output");
     expectOutputEmpty();
+}
+
+TEST_F(Cli, ExrHalfAndCompressionWriteThatFormat)
+{
+    const std::string in = boxInput();
+    const std::string full = outDir() + "/full.exr", small = outDir() + "/small.exr";
+    expectSuccess(render(in, {}, full));
+    expectSuccess(render(in, {"--exr-half", "--exr-compression", "piz", "--aov", "transmittance"}, small));
+    EXPECT_TRUE(exrFormatOf(full) == ExrFormat{});
+    EXPECT_TRUE((exrFormatOf(small) == ExrFormat{true, ExrCompression::Piz}));
+    // The same pixels, rounded to halves; the AOV layer too.
+    const Image a = readExr(full), b = readExr(small);
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) ASSERT_EQ(float(Imath::half(a.rgba[i])), b.rgba[i]) << i;
+    ASSERT_EQ(b.layers.size(), 3u);
+}
+
+TEST_F(Cli, ExrCarriesTheCameraAsStandardAttributes)
+{
+    const std::string in = boxInput(), image = outDir() + "/image.exr";
+    expectSuccess(render(in, {"--eye", "0.3,0.2,3", "--lookat", "0.1,0.1,0.1"}, image));
+    const Image back = readExr(image);
+    ASSERT_TRUE(back.camera.has_value());
+    // The look-at point projects to the image's centre, the eye to camera space's origin.
+    const std::array<double, 16>& m = back.camera->worldToNDC;
+    auto row = [&](int k) { return 0.1 * m[k] + 0.1 * m[4 + k] + 0.1 * m[8 + k] + m[12 + k]; };
+    EXPECT_NEAR(row(0) / row(3), 0.5, 1e-6);
+    EXPECT_NEAR(row(1) / row(3), 0.5, 1e-6);
+    const std::array<double, 16>& c = back.camera->worldToCamera;
+    EXPECT_NEAR(0.3 * c[0] + 0.2 * c[4] + 3.0 * c[8] + c[12], 0.0, 1e-6);
+    EXPECT_GT(back.camera->screenWindowWidth, 0.0);
+    // vdb_render's model writes its camera too.
+    const std::string vdb = outDir() + "/vdb.exr";
+    expectSuccess(render(in, {"--model", "vdb_render"}, vdb));
+    EXPECT_TRUE(readExr(vdb).camera.has_value());
+}
+
+TEST_F(Cli, ExrFormatWithoutAnExrOutputIsRefused)
+{
+    const std::string in = boxInput();
+    expectRefusal(render(in, {"--exr-half"}, outDir() + "/image.png"), "--exr-half: no output is an .exr");
+    expectRefusal(render(in, {"--exr-compression", "zips"}, outDir() + "/image.png"),
+                  "--exr-compression zips: no output is an .exr");
+    expectOutputEmpty();
+}
+
+TEST_F(Cli, MergeKeepsThePartsFormatAndRefusesMixedOnes)
+{
+    const std::string in = boxInput();
+    const std::string top = outDir() + "/top.exr", bottom = outDir() + "/bottom.exr", merged = outDir() + "/merged.exr";
+    const std::string full = outDir() + "/full.exr";
+    const std::vector<std::string> format{"--exr-half", "--exr-compression", "zips"};
+    expectSuccess(render(in, format, full));
+    auto withTile = [&](const char* tile) {
+        std::vector<std::string> args = format;
+        args.insert(args.end(), {"--tile", tile});
+        return args;
+    };
+    expectSuccess(render(in, withTile("0/2"), top));
+    expectSuccess(render(in, withTile("1/2"), bottom));
+    expectSuccess(runZeta({"merge", "-o", merged, top, bottom}));
+    EXPECT_TRUE((exrFormatOf(merged) == ExrFormat{true, ExrCompression::Zips}));
+    EXPECT_EQ(readExr(merged).rgba, readExr(full).rgba);
+    EXPECT_TRUE(readExr(merged).camera == readExr(full).camera) << "the camera attributes";
+    // A part written as floats does not merge with halves.
+    expectSuccess(render(in, {"--tile", "1/2"}, bottom));
+    const std::string mixed = outDir() + "/mixed.exr";
+    expectRefusal(runZeta({"merge", "-o", mixed, top, bottom}), "bottom.exr: its channels or compression differ");
+    EXPECT_FALSE(std::filesystem::exists(mixed));
 }
 
 TEST_F(Cli, OutputOverTheInputIsRefused)

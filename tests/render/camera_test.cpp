@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <string>
 
 namespace zeta {
@@ -318,6 +320,51 @@ TEST(Camera, UpParallelToViewIsRefused)
     CameraSettings s = lookingFrom(Vec3d(0.0, 0.0, 5.0), Vec3d(0.0));
     s.up = Vec3d(0.0, 1e-3, 1.0);
     EXPECT_EQ(refusal(s), "");
+}
+
+/// [p, 1] M for a row-major 4x4 M (row vectors, as the EXR attributes hold them).
+std::array<double, 4>
+timesRow(const Vec3d& p, const std::array<double, 16>& m)
+{
+    std::array<double, 4> out{};
+    for (int k = 0; k < 4; ++k) out[k] = p[0] * m[k] + p[1] * m[4 + k] + p[2] * m[8 + k] + m[12 + k];
+    return out;
+}
+
+TEST(Camera, ExrAttributesMapEveryPixelsRayToItsNdcCentre)
+{
+    // Perspective and orthographic, off-axis, and an image wider than tall.
+    CameraSettings persp = lookingFrom(Vec3d(3.0, -2.0, 7.0), Vec3d(0.2, 0.4, -0.3));
+    persp.up = Vec3d(0.1, 1.0, 0.2);
+    persp.fovDegrees = 55.0;
+    CameraSettings ortho = persp;
+    ortho.orthoWidth = 2.5;
+    const int W = 37, H = 23;
+    for (const CameraSettings& s : {persp, ortho}) {
+        const Camera c = Camera::resolve(s, kUnitBox, W, H);
+        const ImageCamera exr = c.exrCamera();
+        const std::string what = c.orthographic() ? "orthographic" : "perspective";
+        for (const auto [i, j] : {std::pair{0, 0}, std::pair{W - 1, 0}, std::pair{17, 9}, std::pair{3, H - 1}}) {
+            const WorldRay r = c.ray(i, j);
+            for (const double t : {0.5, 4.0, 30.0}) {
+                const Vec3d p = r.origin + r.dir * t;
+                const std::array<double, 4> ndc = timesRow(p, exr.worldToNDC);
+                EXPECT_NEAR(ndc[0] / ndc[3], (i + 0.5) / W, kEdgeSlack) << what << " pixel " << i << "," << j;
+                EXPECT_NEAR(ndc[1] / ndc[3], (j + 0.5) / H, kEdgeSlack) << what << " pixel " << i << "," << j;
+                // Camera space: z is the distance along the view, x right, y up.
+                const std::array<double, 4> cam = timesRow(p, exr.worldToCamera);
+                const ScreenPoint sp = project(c, W, H, p);
+                EXPECT_NEAR(cam[2], sp.depth, 1e-9) << what;
+                EXPECT_EQ(cam[0] > 0.0, screenX(i, W) > 0.0) << what;
+                EXPECT_EQ(cam[1] > 0.0, screenY(j, H) > 0.0) << what;
+            }
+        }
+        const std::array<double, 4> eye = timesRow(c.eye(), exr.worldToCamera);
+        EXPECT_NEAR(std::abs(eye[0]) + std::abs(eye[1]) + std::abs(eye[2]), 0.0, 1e-12) << what << ": the eye";
+    }
+    EXPECT_NEAR(Camera::resolve(persp, kUnitBox, W, H).exrCamera().screenWindowWidth,
+                2.0 * std::tan(0.5 * 55.0 * M_PI / 180.0) * W / H, kTolerance);
+    EXPECT_NEAR(Camera::resolve(ortho, kUnitBox, W, H).exrCamera().screenWindowWidth, 2.5, kTolerance);
 }
 
 } // namespace camera_test

@@ -90,7 +90,8 @@ TEST(SceneFile, FullExampleFillsEveryField)
                  "simd": "off", "table_size": 1024, "step": 0.25, "offset": 0.125, "jitter": true,
                  "seed": 18446744073709551615, "min_transmittance": 0.001, "background": [0.1, 0.2, 0.3],
                  "shadows": "cache", "shadow_step": 2, "dense": true, "threads": 3},
-      "outputs": [{"path": "smoke.exr", "aovs": ["transmittance", "depth"]}, {"path": "/abs/smoke.PNG"}]
+      "outputs": [{"path": "smoke.exr", "aovs": ["transmittance", "depth"], "half": true, "compression": "dwab"},
+                  {"path": "/abs/smoke.PNG"}]
     })");
     const Scene s = loadSceneFile(path);
 
@@ -156,7 +157,9 @@ TEST(SceneFile, FullExampleFillsEveryField)
     ASSERT_EQ(s.outputs.size(), 2u);
     EXPECT_EQ(s.outputs[0].path, (dir / "smoke.exr").string());
     EXPECT_EQ(s.outputs[0].aovs, (std::vector<std::string>{"transmittance", "depth"}));
+    EXPECT_TRUE((s.outputs[0].exr == ExrFormat{true, ExrCompression::Dwab}));
     EXPECT_EQ(s.outputs[1].path, "/abs/smoke.PNG");
+    EXPECT_TRUE(s.outputs[1].exr == ExrFormat{});
     EXPECT_TRUE(s.outputs[1].aovs.empty());
 }
 
@@ -510,7 +513,15 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
          "scene.json: outputs: expected an array of outputs, got an object"},
         {withVolume(R"("outputs": [{"aovs": []}])"), "scene.json: outputs[0].path: required"},
         {withVolume(R"("outputs": [{"path": "a.exr", "format": "exr"}])"),
-         "scene.json: outputs[0].format: unknown key (known: path, aovs)"},
+         "scene.json: outputs[0].format: unknown key (known: path, aovs, half, compression)"},
+        {withVolume(R"("outputs": [{"path": "a.exr", "compression": "lzw"}])"),
+         R"(scene.json: outputs[0].compression: expected one of "zip", "none", "zips", "piz", "dwaa", "dwab", got "lzw")"},
+        {withVolume(R"("outputs": [{"path": "a.exr", "half": 1}])"),
+         "scene.json: outputs[0].half: expected true or false, got 1"},
+        {withVolume(R"("outputs": [{"path": "a.png", "half": true}])"),
+         "scene.json: outputs[0].half: a PNG has no EXR format; give it to an .exr output"},
+        {withVolume(R"("outputs": [{"path": "a.png", "compression": "zip"}])"),
+         "scene.json: outputs[0].compression: a PNG has no EXR format; give it to an .exr output"},
         {withVolume(R"("outputs": [{"path": "a.tiff"}])"),
          R"(scene.json: outputs[0].path: expected a .exr or .png file, got "a.tiff")"},
         {withVolume(R"("outputs": [{"path": "a.png", "aovs": ["depth"]}])"),
