@@ -3,6 +3,7 @@
 /// exit code 2, one line on stderr that names the problem, and no file written.
 
 #include "support/cli_runner.h"
+#include "support/row_vector.h"
 #include "support/test_volumes.h"
 #include "zeta/accuracy_study.h"
 #include "zeta/image_difference.h"
@@ -463,12 +464,11 @@ TEST_F(Cli, ExrCarriesTheCameraAsStandardAttributes)
     const Image back = readExr(image);
     ASSERT_TRUE(back.camera.has_value());
     // The look-at point projects to the image's centre, the eye to camera space's origin.
-    const std::array<double, 16>& m = back.camera->worldToNDC;
-    auto row = [&](int k) { return 0.1 * m[k] + 0.1 * m[4 + k] + 0.1 * m[8 + k] + m[12 + k]; };
-    EXPECT_NEAR(row(0) / row(3), 0.5, 1e-6);
-    EXPECT_NEAR(row(1) / row(3), 0.5, 1e-6);
-    const std::array<double, 16>& c = back.camera->worldToCamera;
-    EXPECT_NEAR(0.3 * c[0] + 0.2 * c[4] + 3.0 * c[8] + c[12], 0.0, 1e-6);
+    const std::array<double, 4> ndc = timesRow(openvdb::Vec3d(0.1), back.camera->worldToNDC);
+    EXPECT_NEAR(ndc[0] / ndc[3], 0.5, 1e-6);
+    EXPECT_NEAR(ndc[1] / ndc[3], 0.5, 1e-6);
+    const std::array<double, 4> eye = timesRow(openvdb::Vec3d(0.3, 0.2, 3.0), back.camera->worldToCamera);
+    EXPECT_NEAR(std::abs(eye[0]) + std::abs(eye[1]) + std::abs(eye[2]), 0.0, 1e-5);
     EXPECT_GT(back.camera->screenWindowWidth, 0.0);
     // vdb_render's model writes its camera too.
     const std::string vdb = outDir() + "/vdb.exr";

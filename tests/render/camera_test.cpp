@@ -1,6 +1,7 @@
 /// Camera::resolve: pixel centres, row 0 at the top, the vertical field of view, parallel
 /// orthographic rays, automatic framing and the setups it refuses.
 
+#include "support/row_vector.h"
 #include "zeta/camera.h"
 #include "zeta/error.h"
 
@@ -322,14 +323,6 @@ TEST(Camera, UpParallelToViewIsRefused)
     EXPECT_EQ(refusal(s), "");
 }
 
-/// [p, 1] M for a row-major 4x4 M (row vectors, as the EXR attributes hold them).
-std::array<double, 4>
-timesRow(const Vec3d& p, const std::array<double, 16>& m)
-{
-    std::array<double, 4> out{};
-    for (int k = 0; k < 4; ++k) out[k] = p[0] * m[k] + p[1] * m[4 + k] + p[2] * m[8 + k] + m[12 + k];
-    return out;
-}
 
 TEST(Camera, ExrAttributesMapEveryPixelsRayToItsNdcCentre)
 {
@@ -348,18 +341,18 @@ TEST(Camera, ExrAttributesMapEveryPixelsRayToItsNdcCentre)
             const WorldRay r = c.ray(i, j);
             for (const double t : {0.5, 4.0, 30.0}) {
                 const Vec3d p = r.origin + r.dir * t;
-                const std::array<double, 4> ndc = timesRow(p, exr.worldToNDC);
+                const std::array<double, 4> ndc = test::timesRow(p, exr.worldToNDC);
                 EXPECT_NEAR(ndc[0] / ndc[3], (i + 0.5) / W, kEdgeSlack) << what << " pixel " << i << "," << j;
                 EXPECT_NEAR(ndc[1] / ndc[3], (j + 0.5) / H, kEdgeSlack) << what << " pixel " << i << "," << j;
                 // Camera space: z is the distance along the view, x right, y up.
-                const std::array<double, 4> cam = timesRow(p, exr.worldToCamera);
+                const std::array<double, 4> cam = test::timesRow(p, exr.worldToCamera);
                 const ScreenPoint sp = project(c, W, H, p);
                 EXPECT_NEAR(cam[2], sp.depth, 1e-9) << what;
                 EXPECT_EQ(cam[0] > 0.0, screenX(i, W) > 0.0) << what;
                 EXPECT_EQ(cam[1] > 0.0, screenY(j, H) > 0.0) << what;
             }
         }
-        const std::array<double, 4> eye = timesRow(c.eye(), exr.worldToCamera);
+        const std::array<double, 4> eye = test::timesRow(c.eye(), exr.worldToCamera);
         EXPECT_NEAR(std::abs(eye[0]) + std::abs(eye[1]) + std::abs(eye[2]), 0.0, 1e-12) << what << ": the eye";
     }
     EXPECT_NEAR(Camera::resolve(persp, kUnitBox, W, H).exrCamera().screenWindowWidth,

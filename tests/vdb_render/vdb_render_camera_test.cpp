@@ -2,6 +2,7 @@
 /// @brief The EXR camera attributes of vdb_render's cameras (OpenVDB's PerspectiveCamera and
 /// OrthographicCamera): every pixel's ray maps to its NDC centre.
 
+#include "support/row_vector.h"
 #include "vdb_render/vdb_render_camera.h"
 
 #include <openvdb/tools/RayTracer.h>
@@ -17,14 +18,6 @@ namespace vdb_render_camera_test {
 
 using openvdb::Vec3d;
 
-/// [p, 1] M for a row-major 4x4 M.
-std::array<double, 4>
-timesRow(const Vec3d& p, const std::array<double, 16>& m)
-{
-    std::array<double, 4> out{};
-    for (int k = 0; k < 4; ++k) out[k] = p[0] * m[k] + p[1] * m[4 + k] + p[2] * m[8 + k] + m[12 + k];
-    return out;
-}
 
 TEST(VdbRenderCamera, ExrAttributesMapEveryPixelsRayToItsNdcCentre)
 {
@@ -40,7 +33,7 @@ TEST(VdbRenderCamera, ExrAttributesMapEveryPixelsRayToItsNdcCentre)
         for (const auto [i, j] : {std::pair{0, 0}, std::pair{W - 1, 0}, std::pair{20, 13}, std::pair{5, H - 1}}) {
             const openvdb::math::Ray<double> ray = cameras[k]->getRay(std::size_t(i), std::size_t(j));
             for (const double t : {1.0, 25.0, 300.0}) {
-                const std::array<double, 4> ndc = timesRow(ray.eye() + ray.dir() * t, exr.worldToNDC);
+                const std::array<double, 4> ndc = test::timesRow(ray.eye() + ray.dir() * t, exr.worldToNDC);
                 EXPECT_NEAR(ndc[0] / ndc[3], (i + 0.5) / W, 1e-9) << (ortho ? "ortho" : "persp") << " " << i << "," << j;
                 EXPECT_NEAR(ndc[1] / ndc[3], (j + 0.5) / H, 1e-9) << (ortho ? "ortho" : "persp") << " " << i << "," << j;
             }
