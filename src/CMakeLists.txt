@@ -24,6 +24,7 @@ add_library(zeta_lib SHARED
   scene/json_reader.cpp
   scene/scene_file.cpp
   render/camera.cpp
+  render/deep_pixel.cpp
   render/volume_scene.cpp
   render/pixel_loop.cpp
   render/kernel.cpp
@@ -42,6 +43,8 @@ add_library(zeta_lib SHARED
   accuracy/error_estimate.cpp
   accuracy/accuracy_study.cpp
   image/image_io.cpp
+  image/deep_image_io.cpp
+  image/exr_camera.cpp
   image/image_difference.cpp
   image/image_parts.cpp
   image/atomic_file.cpp

@@ -49,6 +49,7 @@ else()
     render/simd_render_test.cpp
     render/determinism_test.cpp
     render/camera_test.cpp
+    render/deep_pixel_test.cpp
     render/effects_test.cpp
     render/shadow_map_test.cpp
     vdb_render/vdb_render_camera_test.cpp
@@ -62,6 +63,7 @@ else()
     generate/fractal_cloud_test.cpp
     cli/front_end_test.cpp
     image/image_parts_test.cpp
+    image/deep_image_test.cpp
     image/image_io_test.cpp
     render/render_budget_test.cpp
     api/render_api_test.cpp

@@ -1,5 +1,6 @@
 #include "zeta/image_io.h"
 
+#include "image/exr_camera.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 
@@ -9,7 +10,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <png.h>
@@ -39,26 +39,6 @@ codecOf(ExrCompression c)
 }
 
 /// A row-major 4x4 as OpenEXR's matrix attributes hold it (floats).
-Imath::M44f
-toM44f(const std::array<double, 16>& m)
-{
-    Imath::M44f f;
-    for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) f[r][c] = float(m[4 * r + c]);
-    }
-    return f;
-}
-
-std::array<double, 16>
-fromM44f(const Imath::M44f& f)
-{
-    std::array<double, 16> m;
-    for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) m[4 * r + c] = double(f[r][c]);
-    }
-    return m;
-}
-
 } // namespace
 
 void
@@ -76,11 +56,7 @@ writeExr(const Image& image, const std::string& path, int threads, const ExrForm
             for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(type));
             for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(type));
             for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
-            if (image.camera) {
-                Imf::addWorldToCamera(header, toM44f(image.camera->worldToCamera));
-                Imf::addWorldToNDC(header, toM44f(image.camera->worldToNDC));
-                header.screenWindowWidth() = float(image.camera->screenWindowWidth);
-            }
+            if (image.camera) addCameraAttributes(header, *image.camera);
 
             // The frame buffer holds the file's type: OpenEXR's writer converts none, so half
             // channels are rounded here (Imath's round to nearest even), into copies.
@@ -175,10 +151,7 @@ readExr(const std::string& path)
             }
         }
         const Imf::Header& h = file.header();
-        if (Imf::hasWorldToCamera(h) && Imf::hasWorldToNDC(h)) {
-            image.camera = ImageCamera{fromM44f(Imf::worldToCamera(h)), fromM44f(Imf::worldToNDC(h)),
-                                       double(h.screenWindowWidth())};
-        }
+        image.camera = cameraAttributesOf(h);
         return image;
     } catch (const std::exception& e) {
         throw InputError(path + ": cannot read EXR (" + e.what() + ")");
