@@ -44,7 +44,7 @@ add_library(zeta_lib SHARED
   accuracy/accuracy_study.cpp
   image/image_io.cpp
   image/deep_image_io.cpp
-  image/exr_camera.cpp
+  image/exr_attributes.cpp
   image/image_difference.cpp
   image/image_parts.cpp
   image/atomic_file.cpp

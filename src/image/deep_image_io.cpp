@@ -1,6 +1,6 @@
 #include "zeta/deep_image.h"
 
-#include "image/exr_camera.h"
+#include "image/exr_attributes.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 
@@ -11,12 +11,10 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfPartType.h>
-#include <OpenEXR/ImfStringAttribute.h>
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 namespace zeta {
 
@@ -129,8 +127,7 @@ writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression com
             header.setType(Imf::DEEPSCANLINE);
             header.compression() = codec;
             for (const DeepChannel& c : kChannels) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
-            for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
-            if (image.camera) addCameraAttributes(header, *image.camera);
+            addImageAttributes(header, image.metadata, image.camera);
             // OpenEXR reads the samples through the pointers only: the image stays unchanged.
             DeepImage& samples = const_cast<DeepImage&>(image);
             DeepBuffer buffer(samples, header.dataWindow(), nullptr);
@@ -162,14 +159,7 @@ readDeepExr(const std::string& path)
         // would forget the counts just read.
         buffer.point(image);
         file.readPixels(dw.min.y, dw.max.y);
-        for (auto it = h.begin(); it != h.end(); ++it) {
-            // "type" is the file's own (deepscanline), which the writer sets again.
-            if (std::string_view(it.name()) == "type") continue;
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
-                image.metadata.emplace_back(it.name(), s->value());
-            }
-        }
-        image.camera = cameraAttributesOf(h);
+        readImageAttributes(h, image.metadata, image.camera);
         return image;
     } catch (const std::exception& e) {
         throw InputError(path + ": cannot read deep EXR (" + e.what() + ")");

@@ -1,6 +1,6 @@
 #include "zeta/image_io.h"
 
-#include "image/exr_camera.h"
+#include "image/exr_attributes.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 
@@ -11,7 +11,6 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfThreading.h>
-#include <OpenEXR/ImfStringAttribute.h>
 #include <png.h>
 
 #include <algorithm>
@@ -55,8 +54,7 @@ writeExr(const Image& image, const std::string& path, int threads, const ExrForm
             const Imf::PixelType type = format.half ? Imf::HALF : Imf::FLOAT;
             for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(type));
             for (const auto& layer : image.layers) header.channels().insert(layer.first, Imf::Channel(type));
-            for (const auto& [key, value] : image.metadata) header.insert(key, Imf::StringAttribute(value));
-            if (image.camera) addCameraAttributes(header, *image.camera);
+            addImageAttributes(header, image.metadata, image.camera);
 
             // The frame buffer holds the file's type: OpenEXR's writer converts none, so half
             // channels are rounded here (Imath's round to nearest even), into copies.
@@ -145,13 +143,7 @@ readExr(const std::string& path)
         }
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
-        for (auto it = file.header().begin(); it != file.header().end(); ++it) {
-            if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) {
-                image.metadata.emplace_back(it.name(), s->value());
-            }
-        }
-        const Imf::Header& h = file.header();
-        image.camera = cameraAttributesOf(h);
+        readImageAttributes(file.header(), image.metadata, image.camera);
         return image;
     } catch (const std::exception& e) {
         throw InputError(path + ": cannot read EXR (" + e.what() + ")");
