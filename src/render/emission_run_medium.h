@@ -97,7 +97,7 @@ public:
         std::int64_t k = k0;
         while (k < k1) {
             run.density.k0 = k;
-            run.density.n = int(std::min(k1 - k, kMaxRun));
+            run.density.n = int(std::min(k1 - k, kMaxBrickRunSamples));
             EmissionRay state{{r.C[0], r.C[1], r.C[2]}, r.T, r.alpha};
             const EmissionRunEnd end = mMarch(run, state);
             r.C = openvdb::Vec3d(state.C[0], state.C[1], state.C[2]);
@@ -119,9 +119,6 @@ public:
     }
 
 private:
-    /// The most samples one run takes: what a BrickRun's count holds.
-    static constexpr std::int64_t kMaxRun = std::int64_t(1) << 30;
-
     EmissionRun mRun;
     MarchEmissionRun mMarch;
 };

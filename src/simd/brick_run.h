@@ -45,6 +45,9 @@ struct BrickRunSum {
 /// The SIMD sum of a run; @a limit bounds the sum.
 using SumBrickRun = BrickRunSum (*)(const BrickRun& run, double limit);
 
+/// The most samples one BrickRun holds (its count is an int); longer spans take several.
+constexpr std::int64_t kMaxBrickRunSamples = std::int64_t(1) << 30;
+
 /// The samples a SIMD sum takes at once at most, past which a blocked group ends.
 constexpr int kMaxBrickRunLanes = 8;
 

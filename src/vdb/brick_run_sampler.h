@@ -38,7 +38,7 @@ public:
                      ray.dt, ray.offset, 0, 0};
         while (k < k1) {
             run.k0 = k;
-            run.n = int(std::min(k1 - k, kMaxRun));
+            run.n = int(std::min(k1 - k, kMaxBrickRunSamples));
             const BrickRunSum s = mSum(run, limit - sum);
             sum += s.sum;
             k += s.taken;
@@ -55,9 +55,6 @@ public:
     }
 
 private:
-    /// The most samples one run takes: what a BrickRun's count holds.
-    static constexpr std::int64_t kMaxRun = std::int64_t(1) << 30;
-
     TrilinearSampler<BrickVoxels> mScalar;
     BrickTable mTable;
     SumBrickRun mSum;
