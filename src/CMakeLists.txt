@@ -43,6 +43,7 @@ add_library(zeta_lib SHARED
   accuracy/error_estimate.cpp
   accuracy/accuracy_study.cpp
   image/image_io.cpp
+  image/deep_compositing.cpp
   image/deep_image_io.cpp
   image/exr_attributes.cpp
   image/image_difference.cpp
@@ -103,6 +104,8 @@ add_library(zeta_cli STATIC
   cli/cloud_command.cpp
   cli/convert_command.cpp
   cli/merge_command.cpp
+  cli/output_options.cpp
+  cli/flatten_command.cpp
   cli/interrupts.cpp
   cli/progress_bar.cpp
   cli/vdb_render_options.cpp

@@ -50,6 +50,7 @@ else()
     render/determinism_test.cpp
     render/camera_test.cpp
     render/deep_pixel_test.cpp
+    render/deep_render_test.cpp
     render/effects_test.cpp
     render/shadow_map_test.cpp
     vdb_render/vdb_render_camera_test.cpp
@@ -76,6 +77,7 @@ else()
     cli/cli_test.cpp
     cli/scene_cli_test.cpp
     cli/convert_cli_test.cpp
+    cli/deep_cli_test.cpp
     cli/fuzz_regression_test.cpp
     cli/front_end_cli_test.cpp
     cli/launcher_cli_test.cpp

@@ -6,6 +6,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <limits>
 #include <optional>
 
 namespace zeta {
@@ -20,6 +21,10 @@ struct CameraSettings {
     /// Vertical field of view in degrees (perspective only); unset: kDefaultFovDegrees.
     std::optional<double> fovDegrees;
     std::optional<double> orthoWidth;      ///< world width of the view: orthographic camera
+    /// The clip planes: only the volume between these world distances along the view axis
+    /// (from the eye; orthographic: from its image plane) renders.
+    double clipNear = 0.0;
+    double clipFar = std::numeric_limits<double>::infinity();
 };
 
 /// @brief The EXR camera attributes (ImageCamera) of a camera at @a eye looking along the unit
@@ -50,6 +55,8 @@ public:
     const openvdb::Vec3d& eye() const { return mEye; }
     const openvdb::Vec3d& lookat() const { return mLookat; }
     const openvdb::Vec3d& up() const { return mUp; }
+    /// The unit view axis: depths "along the view axis" are distances along it from the eye.
+    const openvdb::Vec3d& forward() const { return mForward; }
     double fovDegrees() const { return mFov; }
     bool orthographic() const { return mOrthoWidth > 0.0; }
     double orthoWidth() const { return mOrthoWidth; }

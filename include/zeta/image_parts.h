@@ -3,6 +3,7 @@
 /// @brief Parts of an image for render farms: crops, the tiles of `--tile I/N`, and merging
 /// rendered parts back into the whole image.
 
+#include "zeta/deep_image.h"
 #include "zeta/image.h"
 
 #include <string>
@@ -25,5 +26,9 @@ PixelRect tileOf(int index, int count, int width, int height);
 /// bit for bit; the metadata is the first part's. @a names label the parts in errors.
 /// @throw InputError naming the part (or the uncovered pixel) that breaks a rule.
 Image mergeParts(const std::vector<Image>& parts, const std::vector<std::string>& names);
+
+/// @brief The whole deep image from deep parts of it, by mergeParts' rules (samples and
+/// layer values copied pixel for pixel). @throw InputError as mergeParts.
+DeepImage mergeDeepParts(const std::vector<DeepImage>& parts, const std::vector<std::string>& names);
 
 } // namespace zeta

@@ -18,6 +18,8 @@ constexpr double kMaxRenderSamples = 1e14;
 constexpr std::int64_t kMaxRaySamples = std::int64_t(1) << 24;
 /// Largest 1 - zeta table, in intervals.
 constexpr int kMaxTableSize = 1 << 24;
+/// Most samples of a deep pixel (--deep-samples): each takes 24 bytes and more per layer.
+constexpr int kMaxDeepSamples = 4096;
 /// Most worker threads a render asks TBB for.
 constexpr int kMaxThreads = 4096;
 /// Lights a scene may hold: every primary sample loops over all of them.

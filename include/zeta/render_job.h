@@ -9,6 +9,7 @@
 
 #include "zeta/camera.h"
 #include "zeta/control.h"
+#include "zeta/deep_image.h"
 #include "zeta/error.h"
 #include "zeta/image.h"
 #include "zeta/options.h"
@@ -81,6 +82,9 @@ struct RenderOutput {
     /// RGBA and the AOV layers as float arrays (Image::layers: "transmittance.R", ...,
     /// "error"); a crop holds only its window.
     Image image;
+    /// The deep image, when the job's outputs (or its settings) ask for one: its window and
+    /// metadata the image's.
+    std::optional<DeepImage> deep;
     RenderStats stats;
     std::string label;              ///< the density grid: "file.vdb:name", or the in-memory grid's name
     std::optional<Camera> camera;   ///< Model::Zeta: the resolved camera
@@ -113,12 +117,14 @@ RenderOutput render(const VolumeGrids& grids, const RenderJob& job, const Render
 void validate(const RenderJob& job);
 
 /// @brief Refuse, before any work, outputs that are not .exr or .png, name AOVs for a PNG,
+/// ask a deep image of a PNG or in a format deep files lack (half, a codec but none or zips),
 /// would overwrite one of @a inputs, or cannot be written. @throw InputError naming the output.
 void checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs);
 
 /// @brief Write @a output's image to every one of @a outputs, each atomically: an EXR with
 /// the AOV layers its Output names (and "error" when estimated), a crop as its data window
-/// inside the full display window; a PNG holds RGBA only. @throw InputError naming the file.
+/// inside the full display window; a PNG holds RGBA only; a deep output the deep image, with
+/// the AOV layers it names that split the colour. @throw InputError naming the file.
 void writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs);
 
 } // namespace zeta

@@ -86,6 +86,9 @@ struct Output {
     std::string path;
     std::vector<std::string> aovs;  ///< see aov.h for the names
     ExrFormat exr;                  ///< how an .exr stores its channels (a PNG takes the defaults only)
+    /// A deep EXR (RenderOutput::deep) instead of a flat image: float channels, compression
+    /// none or zips (zip, the default, is written as zips: OpenEXR codes deep data with no other).
+    bool deep = false;
 };
 
 struct Scene {

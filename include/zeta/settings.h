@@ -34,6 +34,10 @@ struct RenderSettings {
     bool dense = false;                ///< integrate through a dense copy, without the tree
     int threads = 0;                   ///< 0: all cores
     SimdMode simd = SimdMode::Auto;    ///< the inner loops' instructions (refused if the CPU lacks them)
+    /// Also render a deep image (RenderResult::deep): per pixel at most deepSamples samples
+    /// front to back, each of about an equal share of the pixel's opacity.
+    bool deep = false;
+    int deepSamples = 32;
     /// Render only these pixels of the width x height image (a farm tile); the image holds
     /// them with its window set, and each is bit-identical to the whole render's.
     std::optional<PixelRect> crop;

@@ -11,6 +11,7 @@
 #include "zeta/accuracy_study.h"
 #include "zeta/camera.h"
 #include "zeta/control.h"
+#include "zeta/deep_image.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 #include "zeta/fractal_cloud.h"

@@ -49,7 +49,9 @@ renderReference(const VolumeScene& volume, const RenderSettings& settings, const
     // The exact and linear rules integrate the grey constant-source model; anything else
     // converges by midpoint riemann, shadows marched at the primary step.
     const EffectSet e = volume.effects();
-    const bool greyConstantSource = !e.chromatic && !e.emission && !e.transfer && !e.lights;
+    // Those two rules write RGBA only: AOVs and a deep image take riemann too.
+    const bool greyConstantSource =
+        !e.chromatic && !e.emission && !e.transfer && !e.lights && s.aovs.empty() && !s.deep;
     ReferenceResult ref;
     if (s.sampler == SamplerKind::Nearest && greyConstantSource) {
         s.quadrature = Quadrature::Exact;

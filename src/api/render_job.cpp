@@ -92,7 +92,9 @@ summaryOf(const EstimatedRender& e)
 RenderOutput
 renderZeta(const VolumeScene& volume, const RenderJob& job, const RenderControl& control)
 {
-    const RenderSettings& settings = job.scene.settings;
+    RenderSettings settings = job.scene.settings;
+    settings.deep = settings.deep || std::any_of(job.scene.outputs.begin(), job.scene.outputs.end(),
+                                                 [](const Output& o) { return o.deep; });
     const Accuracy& a = job.accuracy;
     RenderOutput out;
     out.label = volume.density.label();
@@ -121,6 +123,7 @@ renderZeta(const VolumeScene& volume, const RenderJob& job, const RenderControl&
         result = render(volume, settings, control);
     }
     out.image = std::move(result.image);
+    out.deep = std::move(result.deep);
     out.stats = result.stats;
     out.camera = result.camera;
     noteThreads(settings.threads, out.stats, out.warnings);
@@ -175,6 +178,15 @@ loadJobVolume(const RenderJob& job)
 
 namespace {
 
+/// Whether layer @a name is one of @a aovs' (or the error estimate).
+bool
+isLayerOf(const std::string& name, const std::vector<std::string>& aovs)
+{
+    bool keep = name == "error";
+    for (const std::string& aov : aovs) keep = keep || name.rfind(aov + ".", 0) == 0 || name.rfind(aov + "_", 0) == 0;
+    return keep;
+}
+
 /// The image with only the AOV layers @a aovs (and the error estimate) kept.
 Image
 withLayers(const Image& image, const std::vector<std::string>& aovs)
@@ -182,12 +194,30 @@ withLayers(const Image& image, const std::vector<std::string>& aovs)
     Image out = image;
     out.layers.clear();
     for (const auto& layer : image.layers) {
-        const std::string& name = layer.first;
-        bool keep = name == "error";
-        for (const std::string& aov : aovs) {
-            keep = keep || name.rfind(aov + ".", 0) == 0 || name.rfind(aov + "_", 0) == 0;
+        if (isLayerOf(layer.first, aovs)) out.layers.push_back(layer);
+    }
+    return out;
+}
+
+/// The deep image with only the layers of @a aovs kept.
+DeepImage
+withDeepLayers(const DeepImage& image, const std::vector<std::string>& aovs)
+{
+    std::vector<std::size_t> kept;
+    for (std::size_t l = 0; l < image.layers.size(); ++l) {
+        if (isLayerOf(image.layers[l], aovs)) kept.push_back(l);
+    }
+    if (kept.size() == image.layers.size()) return image;
+    DeepImage out = image;
+    out.layers.clear();
+    for (const std::size_t l : kept) out.layers.push_back(image.layers[l]);
+    const std::size_t stride = image.layers.size();
+    for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+        std::vector<float>& values = out.layerValues[p];
+        values.clear();
+        for (std::size_t k = 0; k < image.pixels[p].size(); ++k) {
+            for (const std::size_t l : kept) values.push_back(image.layerValues[p][k * stride + l]);
         }
-        if (keep) out.layers.push_back(layer);
     }
     return out;
 }
@@ -265,7 +295,12 @@ render(const VolumeGrids& grids, const RenderJob& job, const RenderControl& cont
 void
 validate(const RenderJob& job)
 {
-    if (job.model == Model::VdbRender) return validate(job.vdbRender);
+    if (job.model == Model::VdbRender) {
+        for (const Output& out : job.scene.outputs) {
+            if (out.deep) throw InputError("--deep " + out.path + ": is an option of zeta's own model, not of --model vdb_render");
+        }
+        return validate(job.vdbRender);
+    }
     validate(job.scene.settings);
     const Accuracy& a = job.accuracy;
     if (a.tolerance && !(*a.tolerance > 0.0)) throw InputError("--tolerance " + str(*a.tolerance) + ": must be > 0");
@@ -273,6 +308,31 @@ validate(const RenderJob& job)
         throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
     }
 }
+
+namespace {
+
+/// A deep output: an .exr of float channels, none or zips (zip, the default, meaning zips).
+void
+checkDeepOutput(const Output& out, bool exr)
+{
+    const std::string what = "--deep " + out.path + ": ";
+    if (!exr) throw InputError(what + "a deep image is an .exr");
+    if (out.exr.half) throw InputError(what + "deep samples stay float (their Z and ZBack need it); drop --exr-half");
+    const ExrCompression c = out.exr.compression;
+    if (c != ExrCompression::None && c != ExrCompression::Zip && c != ExrCompression::Zips) {
+        throw InputError(what + "a deep EXR takes --exr-compression none or zips (OpenEXR codes deep data with no "
+                                "other), not " + std::string(nameOf(c)));
+    }
+}
+
+/// The codec a deep output writes: zip, the flat images' default, as zips.
+ExrCompression
+deepCompressionOf(const Output& out)
+{
+    return out.exr.compression == ExrCompression::Zip ? ExrCompression::Zips : out.exr.compression;
+}
+
+} // namespace
 
 void
 checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>& inputs)
@@ -286,6 +346,7 @@ checkOutputs(const std::vector<Output>& outputs, const std::vector<std::string>&
         if (!exr && !(out.exr == ExrFormat{})) {
             throw InputError(out.path + ": a PNG has no EXR format (half channels, compression)");
         }
+        if (out.deep) checkDeepOutput(out, exr);
         for (const std::string& input : inputs) {
             std::error_code ec;
             if (std::filesystem::equivalent(out.path, input, ec)) {
@@ -300,7 +361,10 @@ void
 writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
 {
     for (const Output& out : outputs) {
-        if (hasExtension(out.path, ".exr")) {
+        if (out.deep) {
+            if (!output.deep) throw InputError("--deep " + out.path + ": the render made no deep image");
+            writeDeepExr(withDeepLayers(*output.deep, out.aovs), out.path, deepCompressionOf(out));
+        } else if (hasExtension(out.path, ".exr")) {
             writeExr(withLayers(output.image, out.aovs), out.path, output.stats.threads, out.exr);
         } else {
             writePng(output.image, out.path);

@@ -26,6 +26,8 @@ std::function<void()> addCloudCommand(CLI::App& app);
 std::function<void()> addConvertCommand(CLI::App& app);
 /// Registers `zeta merge`: EXR parts (farm tiles) stitched into the whole image.
 std::function<void()> addMergeCommand(CLI::App& app);
+/// Registers `zeta flatten`: a deep EXR composited to a flat image, optionally held out.
+std::function<void()> addFlattenCommand(CLI::App& app);
 /// Registers `zeta diff`; the action sets @a exitCode to 1 when the images differ too much.
 std::function<void()> addDiffCommand(CLI::App& app, int& exitCode);
 

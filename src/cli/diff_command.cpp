@@ -1,5 +1,6 @@
 #include "cli/commands.h"
 #include "cli/option_parsing.h"
+#include "zeta/deep_image.h"
 #include "zeta/error.h"
 #include "zeta/image_difference.h"
 #include "zeta/image_io.h"
@@ -18,20 +19,45 @@ struct DiffArgs {
 /// Exit code of `zeta diff` when the images differ by more than --tolerance.
 constexpr int kDifferExitCode = 1;
 
+/// The image at @a path: a deep one described on stdout and flattened by OpenEXR's rules.
+Image
+comparable(const std::string& path)
+{
+    if (!isDeepExr(path)) return readExr(path);
+    const DeepImage deep = readDeepExr(path);
+    const DeepSummary s = summarizeDeep(deep);
+    const PixelRect& w = deep.window;
+    std::cout << path << ": deep " << deep.displayWidth << "x" << deep.displayHeight;
+    if (!(w == PixelRect{0, 0, deep.displayWidth, deep.displayHeight})) {
+        std::cout << " (pixels " << w.x0 << "," << w.y0 << " to " << w.x1 << "," << w.y1 << ")";
+    }
+    std::cout << ", " << s.samples << " samples in " << s.pixelsWithSamples << " of " << s.pixels << " pixels (at most "
+              << s.mostSamples << ", " << (s.pixelsWithSamples ? double(s.samples) / double(s.pixelsWithSamples) : 0.0)
+              << " on average)";
+    if (s.samples > 0) std::cout << ", Z " << s.zMin << " to " << s.zMax;
+    std::cout << ", layers";
+    if (deep.layers.empty()) std::cout << " none";
+    for (const std::string& l : deep.layers) std::cout << " " << l;
+    std::cout << "; compared flattened\n";
+    return flattenDeepImage(deep);
+}
+
 } // namespace
 
 std::function<void()>
 addDiffCommand(CLI::App& app, int& exitCode)
 {
     auto args = std::make_shared<DiffArgs>();
-    CLI::App* cmd = app.add_subcommand("diff", "Compare two EXR images channel by channel (max |diff|, RMS)");
+    CLI::App* cmd = app.add_subcommand("diff", "Compare two EXR images channel by channel (max |diff|, RMS); a deep one is described and "
+                                       "compared flattened");
     cmd->add_option("a", args->a, "First .exr")->required();
     cmd->add_option("b", args->b, "Second .exr")->required();
     cmd->add_option("--tolerance", args->tolerance, "Exit 1 if any channel of any pixel differs by more than this");
     return [args, &exitCode] {
         const double tolerance = args->tolerance.empty() ? -1.0 : parseNumber("--tolerance", args->tolerance);
         if (!args->tolerance.empty() && tolerance < 0.0) throw InputError("--tolerance " + args->tolerance + ": must be >= 0");
-        const Image a = readExr(args->a), b = readExr(args->b);
+        std::cout.precision(4);
+        const Image a = comparable(args->a), b = comparable(args->b);
         const ImageDifference d = compareImages(a, b);
         if (!d.sameSize) {
             throw InputError(args->a + " is " + std::to_string(a.width) + "x" + std::to_string(a.height) + ", " +

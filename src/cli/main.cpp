@@ -28,6 +28,7 @@ main(int argc, char** argv)
     const auto cloud = zeta::cli::addCloudCommand(app);
     const auto convert = zeta::cli::addConvertCommand(app);
     const auto merge = zeta::cli::addMergeCommand(app);
+    const auto flatten = zeta::cli::addFlattenCommand(app);
     int exitCode = 0;
     const auto diff = zeta::cli::addDiffCommand(app, exitCode);
 
@@ -60,6 +61,7 @@ main(int argc, char** argv)
         else if (app.got_subcommand("cloud")) cloud();
         else if (app.got_subcommand("convert")) convert();
         else if (app.got_subcommand("merge")) merge();
+        else if (app.got_subcommand("flatten")) flatten();
         return exitCode;
     } catch (const zeta::InputError& e) {
         std::cerr << "zeta: error: " << e.what() << "\n";

@@ -22,20 +22,35 @@ merge(const std::string& output, const std::vector<std::string>& partPaths)
     if (!hasExtension(output, ".exr")) {
         throw InputError("-o " + output + ": zeta merge writes an .exr");
     }
-    checkOutputs({Output{output, {}, {}}}, partPaths);
-    // The whole takes the parts' format, which they must share.
+    checkOutputs({Output{output, {}, {}, false}}, partPaths);
+    // The whole takes the parts' format and kind (flat or deep), which they must share.
     const ExrFormat format = exrFormatOf(partPaths.front());
-    std::vector<Image> parts;
+    const bool deep = isDeepExr(partPaths.front());
     for (const std::string& path : partPaths) {
+        if (isDeepExr(path) != deep) {
+            throw InputError(path + ": is " + (deep ? "flat" : "deep") + ", " + partPaths.front() + " is " +
+                             (deep ? "deep" : "flat") + ": merge deep parts and flat parts apart");
+        }
         if (!(exrFormatOf(path) == format)) {
             throw InputError(path + ": its channels or compression differ from " + partPaths.front() + "'s");
         }
-        parts.push_back(readExr(path));
     }
+    auto report = [&](int width, int height) {
+        std::cout << "zeta: merged " << partPaths.size() << (deep ? " deep" : "") << " parts into " << output << " ("
+                  << width << "x" << height << ")\n";
+    };
+    if (deep) {
+        std::vector<DeepImage> parts;
+        for (const std::string& path : partPaths) parts.push_back(readDeepExr(path));
+        const DeepImage whole = mergeDeepParts(parts, partPaths);
+        writeDeepExr(whole, output, format.compression);
+        return report(whole.width, whole.height);
+    }
+    std::vector<Image> parts;
+    for (const std::string& path : partPaths) parts.push_back(readExr(path));
     const Image whole = mergeParts(parts, partPaths);
     writeExr(whole, output, 1, format);
-    std::cout << "zeta: merged " << parts.size() << " parts into " << output << " (" << whole.width << "x"
-              << whole.height << ")\n";
+    report(whole.width, whole.height);
 }
 
 } // namespace
@@ -45,7 +60,8 @@ addMergeCommand(CLI::App& app)
 {
     auto args = std::make_shared<MergeArgs>();
     CLI::App* cmd = app.add_subcommand(
-        "merge", "Stitch EXR parts (--crop / --tile renders) into the whole image, bit-identical to a full render");
+        "merge", "Stitch EXR parts (--crop / --tile renders, flat or deep) into the whole image, bit-identical to a "
+                 "full render");
     cmd->add_option("-o,--output,--out", args->output, "The whole image, .exr")->required();
     cmd->add_option("parts", args->parts, "The parts, .exr, covering every pixel once")->required();
     cmd->add_option("--frames", args->frames,

@@ -1,6 +1,7 @@
 #include "cli/commands.h"
 #include "cli/interrupts.h"
 #include "cli/option_parsing.h"
+#include "cli/output_options.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
 #include "cli/stats_report.h"
@@ -28,29 +29,14 @@ namespace {
 struct RenderArgs {
     SceneArgs scene;
     VdbRenderArgs vdb;
-    std::string output, png, model = "zeta", aov, exrCompression;
+    OutputArgs out;
+    std::string model = "zeta";
     std::string quadrature, zeta, shadows, simd;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
     std::string crop, tile, frames, framingFrame, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
-    bool skipExisting = false, exrHalf = false;
+    bool skipExisting = false;
 };
-
-/// The comma-separated --aov list.
-std::vector<std::string>
-splitList(const std::string& text)
-{
-    std::vector<std::string> items;
-    std::size_t start = 0;
-    while (start <= text.size()) {
-        const std::size_t comma = text.find(',', start);
-        const std::size_t end = comma == std::string::npos ? text.size() : comma;
-        if (end > start) items.push_back(text.substr(start, end - start));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-    }
-    return items;
-}
 
 /// The scene with the render command's own options over it.
 Scene
@@ -70,24 +56,7 @@ toScene(const RenderArgs& a)
     if (a.jitter) s.jitter = true;
     if (a.dense) s.dense = true;
 
-    // -o replaces the scene file's outputs; --aov names the layers of its EXR.
-    if (!a.png.empty() && !hasExtension(a.png, ".png")) throw InputError("--png " + a.png + ": must end in .png");
-    if (!a.png.empty() && hasExtension(a.output, ".png")) {
-        throw InputError("-o " + a.output + " and --png " + a.png + ": give one PNG output");
-    }
-    if (!a.aov.empty() && a.output.empty()) {
-        throw InputError("--aov " + a.aov + ": names the layers of -o's EXR; give -o (a scene file's outputs list "
-                         "their own \"aovs\")");
-    }
-    if (!a.output.empty()) scene.outputs = {Output{a.output, splitList(a.aov), {}}};
-    if (!a.png.empty()) scene.outputs.push_back(Output{a.png, {}, {}});
-    if (scene.outputs.empty()) throw InputError("-o: no output given, and the scene file names none");
-    s.aovs.clear();
-    for (const Output& out : scene.outputs) {
-        for (const std::string& aov : out.aovs) {
-            if (std::find(s.aovs.begin(), s.aovs.end(), aov) == s.aovs.end()) s.aovs.push_back(aov);
-        }
-    }
+    applyOutputArgs(a.out, scene);
     return scene;
 }
 
@@ -114,17 +83,6 @@ cropOf(const RenderArgs& a, int width, int height)
         return tileOf(i, n, width, height);
     }
     return std::nullopt;
-}
-
-/// Where a part of the image goes: an EXR only, which merge can stitch.
-void
-checkPartOutputs(const std::vector<Output>& outputs)
-{
-    for (const Output& out : outputs) {
-        if (!hasExtension(out.path, ".exr")) {
-            throw InputError("-o " + out.path + ": a --crop or --tile part must be an .exr (zeta merge stitches them)");
-        }
-    }
 }
 
 /// Prints a render's notice (a large render's estimate) on stderr, once however many renders
@@ -169,13 +127,14 @@ checkModelOptions(const RenderArgs& a)
         {"--near", !v.near.empty()},         {"--far", !v.far.empty()},           {"--shadow-cache-spacing", !v.cacheSpacing.empty()}};
     const SceneArgs& sc = a.scene;
     const std::pair<const char*, bool> zetaOnly[] = {
-        {"--aov", !a.aov.empty()},           {"--quadrature", !a.quadrature.empty()}, {"--zeta", !a.zeta.empty()},
+        {"--aov", !a.out.aov.empty()},           {"--quadrature", !a.quadrature.empty()}, {"--zeta", !a.zeta.empty()},
         {"--table-size", !a.tableSize.empty()},  {"--shadow-step", !a.shadowStep.empty()},
         {"--offset", !a.offset.empty()},     {"--seed", !a.seed.empty()},             {"--jitter", a.jitter},
         {"--dense", a.dense},                {"--reference", a.reference},            {"--estimate-error", a.estimateError},
         {"--tolerance", !a.tolerance.empty()}, {"--sampler", !sc.sampler.empty()},    {"--extinction", !sc.extinction.empty()},
         {"--emission", !sc.emission.empty()}, {"--background", !sc.background.empty()},
-        {"--min-transmittance", !sc.minTransmittance.empty()}, {"--eye", !sc.eye.empty()}, {"--ortho", !sc.ortho.empty()}};
+        {"--min-transmittance", !sc.minTransmittance.empty()}, {"--eye", !sc.eye.empty()}, {"--ortho", !sc.ortho.empty()},
+        {"--clip", !sc.clip.empty()},        {"--deep", !a.out.deep.empty()},     {"--deep-samples", !a.out.deepSamples.empty()}};
     auto refuse = [](std::span<const std::pair<const char*, bool>> options, const char* why) {
         for (const auto& [name, given] : options) {
             if (given) throw InputError(std::string(name) + why);
@@ -208,8 +167,8 @@ vdbRenderJob(const RenderArgs& a)
     b.density = a.scene.grid;
     b.sanitize = a.scene.sanitize;
     b.fromLevelSet = a.scene.fromLevelSet;
-    if (!a.output.empty()) job.scene.outputs.push_back(Output{a.output, {}, {}});
-    if (!a.png.empty()) job.scene.outputs.push_back(Output{a.png, {}, {}});
+    if (!a.out.output.empty()) job.scene.outputs.push_back(Output{a.out.output, {}, {}, false});
+    if (!a.out.png.empty()) job.scene.outputs.push_back(Output{a.out.png, {}, {}, false});
     if (job.scene.outputs.empty()) throw InputError("-o: no output given");
     return job;
 }
@@ -267,34 +226,13 @@ runSequence(const RenderArgs& a, const RenderJob& job)
     }());
 }
 
-/// --exr-half and --exr-compression: the format of every EXR output (a scene file's too).
-void
-applyExrFormat(const RenderArgs& a, std::vector<Output>& outputs)
-{
-    if (!a.exrHalf && a.exrCompression.empty()) return;
-    const bool compressionGiven = !a.exrCompression.empty();
-    const ExrCompression compression =
-        compressionGiven ? parseChoice<ExrCompression>("--exr-compression", a.exrCompression) : ExrCompression::Zip;
-    bool exr = false;
-    for (Output& out : outputs) {
-        if (!hasExtension(out.path, ".exr")) continue;
-        exr = true;
-        if (a.exrHalf) out.exr.half = true;
-        if (compressionGiven) out.exr.compression = compression;
-    }
-    if (!exr) {
-        throw InputError(std::string(a.exrHalf ? "--exr-half" : "--exr-compression " + a.exrCompression) +
-                         ": no output is an .exr (" + outputs.front().path + ")");
-    }
-}
-
 /// The job the options describe, validated, before any file is read.
 RenderJob
 jobOf(const RenderArgs& a)
 {
     checkModelOptions(a);
     RenderJob job = parseChoice<Model>("--model", a.model) == Model::VdbRender ? vdbRenderJob(a) : zetaJob(a);
-    applyExrFormat(a, job.scene.outputs);
+    applyExrFormat(a.out, job.scene.outputs);
     if (!a.crop.empty() || !a.tile.empty()) checkPartOutputs(job.scene.outputs);
     validate(job);  // the library's own checks, before any file is read
     return job;
@@ -340,20 +278,7 @@ addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
     const RenderSettings d;
     addSceneOptions(cmd, args->scene, d, true);
     const std::string outputs = "Outputs";
-    cmd->add_option("-o,--output,--out", args->output,
-                    "Output image: .exr (float RGBA and AOVs) or .png (8-bit sRGB); replaces a scene file's outputs")
-        ->type_name("FILE")->group(outputs);
-    cmd->add_option("--png", args->png, "Also write an 8-bit sRGB PNG preview")->type_name("FILE.png")->group(outputs);
-    cmd->add_option("--aov", args->aov,
-                    "Layers of the EXR beside RGBA, comma-separated: transmittance, emission, scatter (per light "
-                    "too when there are several), depth (half-opacity and mean distance), samples")
-        ->type_name("NAME,...")->group(outputs);
-    cmd->add_flag("--exr-half", args->exrHalf,
-                  "Write the EXR's channels as 16-bit halves (11 significant bits; values past 65504 become inf)")
-        ->group(outputs);
-    cmd->add_option("--exr-compression", args->exrCompression,
-                    "The EXR's compression: " + choiceHelp(ExrCompression::Zip))
-        ->type_name(choiceType<ExrCompression>())->group(outputs);
+    addOutputOptions(cmd, args->out, d, outputs);
     cmd->add_flag("--stats", args->stats, "Print the effects, rays, samples, spans, skipped length, time and rate")
         ->group(outputs);
     cmd->add_option("--model", args->model, "Optical model: " + choiceHelp(Model::Zeta))

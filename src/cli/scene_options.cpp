@@ -68,6 +68,9 @@ addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& d, bool vd
         ->type_name("DEGREES")->group(camera);
     cmd->add_option("--ortho", args.ortho, "Orthographic camera of this world width (zeta model)")
         ->type_name("WIDTH")->group(camera);
+    cmd->add_option("--clip", args.clip,
+                    "Render only the volume between these distances along the view axis, world units (zeta model)")
+        ->type_name("NEAR,FAR")->group(camera);
     cmd->add_option("--res", args.res, "Image size WxH (default " + res + vdb(vdbRes) + ")")
         ->type_name("WxH")->group(camera);
     cmd->add_option("--threads", args.threads, "Threads (default 0: all cores)")->type_name("INT")->group(camera);
@@ -105,6 +108,12 @@ sceneFromArgs(const SceneArgs& a, const RenderSettings& defaults)
     if (!a.up.empty()) s.camera.up = parseVec3("--up", a.up);
     if (!a.fov.empty()) s.camera.fovDegrees = parseNumber("--fov", a.fov);
     if (!a.ortho.empty()) s.camera.orthoWidth = parseNumber("--ortho", a.ortho);
+    if (!a.clip.empty()) {
+        const std::vector<double> v = parseNumberList("--clip", a.clip);
+        if (v.size() != 2) throw InputError("--clip " + a.clip + ": must be two numbers NEAR,FAR");
+        s.camera.clipNear = v[0];
+        s.camera.clipFar = v[1];
+    }
     if (!a.res.empty()) std::tie(s.width, s.height) = parseResolution("--res", a.res);
     if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, std::numeric_limits<int>::min(), kAnyInt);
     return scene;

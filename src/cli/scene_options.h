@@ -18,7 +18,7 @@ namespace zeta::cli {
 struct SceneArgs {
     std::string input, grid, sampler;
     std::string extinction, emission, background, minTransmittance;
-    std::string eye, lookat, up, fov, ortho, res, threads;
+    std::string eye, lookat, up, fov, ortho, clip, res, threads;
     bool sanitize = false, fromLevelSet = false;
 };
 

@@ -12,9 +12,9 @@
 #include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfPartType.h>
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 namespace zeta {
 
@@ -30,29 +30,44 @@ constexpr DeepChannel kChannels[] = {
     {"A", offsetof(DeepSample, A)}, {"Z", offsetof(DeepSample, Z)}, {"ZBack", offsetof(DeepSample, ZBack)},
 };
 
-/// The deep frame buffer over @a image's samples: a count and a pointer per pixel per channel,
-/// addressed from the data window's origin (dw.min), as OpenEXR's slices are.
+/// Whether @a name is one of the sample's own channels.
+bool
+isSampleChannel(const char* name)
+{
+    for (const DeepChannel& c : kChannels) {
+        if (std::string_view(c.name) == name) return true;
+    }
+    return false;
+}
+
+/// The deep frame buffer over @a image's samples and layer values: a count and a pointer per
+/// pixel per channel, addressed from the data window's origin (dw.min), as OpenEXR's slices are.
 struct DeepBuffer {
     std::vector<unsigned int> counts;
-    std::vector<char*> pointers[std::size(kChannels)];
+    std::vector<std::vector<char*>> pointers;  ///< the sample's channels, then the layers
     Imf::DeepFrameBuffer fb;
 
     DeepBuffer(DeepImage& image, const Imath::Box2i& dw, const Imf::ChannelList* present)
-        : counts(image.pixels.size())
+        : counts(image.pixels.size()), pointers(std::size(kChannels) + image.layers.size())
     {
         const std::ptrdiff_t w = image.width;
         const std::ptrdiff_t origin = std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * w;
         fb.insertSampleCountSlice(Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data() - origin),
                                              sizeof(unsigned int), sizeof(unsigned int) * w));
-        for (std::size_t c = 0; c < std::size(kChannels); ++c) {
-            if (present && !present->findChannel(kChannels[c].name)) continue;
+        auto insert = [&](const char* name, std::size_t c, std::size_t sampleStride) {
             pointers[c].resize(image.pixels.size());
-            fb.insert(kChannels[c].name, Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(pointers[c].data() - origin),
-                                                        sizeof(char*), sizeof(char*) * w, sizeof(DeepSample)));
+            fb.insert(name, Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(pointers[c].data() - origin),
+                                           sizeof(char*), sizeof(char*) * w, sampleStride));
+        };
+        for (std::size_t c = 0; c < std::size(kChannels); ++c) {
+            if (!present || present->findChannel(kChannels[c].name)) insert(kChannels[c].name, c, sizeof(DeepSample));
+        }
+        for (std::size_t l = 0; l < image.layers.size(); ++l) {
+            insert(image.layers[l].c_str(), std::size(kChannels) + l, sizeof(float) * image.layers.size());
         }
     }
 
-    /// Each pixel's pointers at its samples (their count set).
+    /// Each pixel's pointers at its samples and layer values (their count set).
     void point(DeepImage& image)
     {
         for (std::size_t p = 0; p < image.pixels.size(); ++p) {
@@ -61,9 +76,27 @@ struct DeepBuffer {
             for (std::size_t c = 0; c < std::size(kChannels); ++c) {
                 if (!pointers[c].empty()) pointers[c][p] = first ? first + kChannels[c].offset : nullptr;
             }
+            float* values = image.layerValues[p].data();
+            for (std::size_t l = 0; l < image.layers.size(); ++l) {
+                pointers[std::size(kChannels) + l][p] = values ? reinterpret_cast<char*>(values + l) : nullptr;
+            }
         }
     }
 };
+
+/// Throws unless every pixel holds its samples' layer values.
+void
+checkLayerValues(const DeepImage& image, const std::string& path)
+{
+    for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+        if (image.layerValues[p].size() != image.pixels[p].size() * image.layers.size()) {
+            throw InputError(path + ": deep pixel " + std::to_string(p) + " holds " +
+                             std::to_string(image.layerValues[p].size()) + " layer values for " +
+                             std::to_string(image.pixels[p].size()) + " samples of " +
+                             std::to_string(image.layers.size()) + " layers");
+        }
+    }
+}
 
 Imf::Compression
 deepCodecOf(ExrCompression c, const std::string& path)
@@ -81,44 +114,11 @@ deepCodecOf(ExrCompression c, const std::string& path)
 
 } // namespace
 
-std::array<double, 4>
-flattenDeep(const std::vector<DeepSample>& samples)
-{
-    std::array<double, 4> out{};
-    for (const DeepSample& s : samples) {
-        const double T = 1.0 - out[3];
-        out[0] += T * s.R;
-        out[1] += T * s.G;
-        out[2] += T * s.B;
-        out[3] += T * s.A;
-    }
-    return out;
-}
-
-std::vector<DeepSample>
-holdOutBehind(const std::vector<DeepSample>& samples, double z)
-{
-    std::vector<DeepSample> front;
-    for (const DeepSample& s : samples) {
-        if (!(s.Z < z)) break;
-        if (s.ZBack <= z) {
-            front.push_back(s);
-            continue;
-        }
-        // The straddling sample: the fraction f of its length in front of z.
-        const double f = (z - s.Z) / (double(s.ZBack) - s.Z);
-        const double A = -std::expm1(f * std::log1p(-double(s.A)));
-        const double scale = s.A > 0.0f ? A / s.A : f;
-        front.push_back(DeepSample{float(s.R * scale), float(s.G * scale), float(s.B * scale), float(A), s.Z, float(z)});
-        break;
-    }
-    return front;
-}
-
 void
 writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression compression)
 {
     const Imf::Compression codec = deepCodecOf(compression, path);
+    checkLayerValues(image, path);
     writeAtomically(path, [&](const std::string& tmp) {
         try {
             const PixelRect& w = image.window;
@@ -127,6 +127,7 @@ writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression com
             header.setType(Imf::DEEPSCANLINE);
             header.compression() = codec;
             for (const DeepChannel& c : kChannels) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
+            for (const std::string& l : image.layers) header.channels().insert(l, Imf::Channel(Imf::FLOAT));
             addImageAttributes(header, image.metadata, image.camera);
             // OpenEXR reads the samples through the pointers only: the image stays unchanged.
             DeepImage& samples = const_cast<DeepImage&>(image);
@@ -151,10 +152,16 @@ readDeepExr(const std::string& path)
         const PixelRect window{dw.min.x - display.min.x, dw.min.y - display.min.y, dw.max.x - display.min.x + 1,
                                dw.max.y - display.min.y + 1};
         DeepImage image(display.max.x - display.min.x + 1, display.max.y - display.min.y + 1, window);
+        for (auto c = h.channels().begin(); c != h.channels().end(); ++c) {
+            if (!isSampleChannel(c.name())) image.layers.emplace_back(c.name());
+        }
         DeepBuffer buffer(image, dw, &h.channels());
         file.setFrameBuffer(buffer.fb);
         file.readPixelSampleCounts(dw.min.y, dw.max.y);
-        for (std::size_t p = 0; p < image.pixels.size(); ++p) image.pixels[p].resize(buffer.counts[p]);
+        for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+            image.pixels[p].resize(buffer.counts[p]);
+            image.layerValues[p].resize(std::size_t(buffer.counts[p]) * image.layers.size());
+        }
         // The pointers go into the arrays the frame buffer already names: setting it again
         // would forget the counts just read.
         buffer.point(image);

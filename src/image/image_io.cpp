@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfThreading.h>
 #include <png.h>
@@ -95,8 +96,9 @@ ExrFormat
 exrFormatOf(const std::string& path)
 {
     try {
-        const Imf::InputFile file(path.c_str());
-        const Imf::Header& h = file.header();
+        // The first part's header: a deep file's too, which InputFile does not open.
+        Imf::MultiPartInputFile file(path.c_str());
+        const Imf::Header& h = file.header(0);
         ExrFormat f;
         const Imf::Channel* r = h.channels().findChannel("R");
         const auto first = h.channels().begin();

@@ -30,6 +30,51 @@ tileOf(int index, int count, int width, int height)
     return PixelRect{0, rowOf(index), width, rowOf(index + 1)};
 }
 
+namespace {
+
+/// @brief Stitches parts into @a whole (sized as their display window): every rule of
+/// mergeParts checked, then @a copy(part, i, j, p) per pixel of each part's window, p the
+/// whole's index of (i, j). @a layersOf names a part's layers.
+template <typename ImageT, typename LayersF, typename CopyF>
+void
+stitch(ImageT& whole, const std::vector<ImageT>& parts, const std::vector<std::string>& names, LayersF&& layersOf,
+       CopyF&& copy)
+{
+    const int width = whole.displayWidth, height = whole.displayHeight;
+    std::vector<std::uint8_t> covered(std::size_t(width) * std::size_t(height), 0);
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+        const ImageT& part = parts[k];
+        const std::string& name = names.at(k);
+        if (part.displayWidth != width || part.displayHeight != height) {
+            throw InputError(name + ": a part of a " + str(part.displayWidth) + "x" + str(part.displayHeight) +
+                             " image, not of " + str(width) + "x" + str(height) + " like " + names[0]);
+        }
+        if (part.window.empty() || !part.window.inside(width, height)) {
+            throw InputError(name + ": its pixels lie outside its image");
+        }
+        if (layersOf(part) != layersOf(parts.front())) throw InputError(name + ": its layers differ from those of " + names[0]);
+        const PixelRect& w = part.window;
+        for (int j = w.y0; j < w.y1; ++j) {
+            for (int i = w.x0; i < w.x1; ++i) {
+                const std::size_t p = std::size_t(j) * std::size_t(width) + std::size_t(i);
+                if (covered[p]) {
+                    throw InputError(name + ": pixel (" + str(i) + ", " + str(j) + ") is in another part too");
+                }
+                covered[p] = 1;
+                copy(part, i, j, p);
+            }
+        }
+    }
+    const auto hole = std::find(covered.begin(), covered.end(), 0);
+    if (hole != covered.end()) {
+        const std::size_t p = std::size_t(hole - covered.begin());
+        throw InputError("zeta merge: pixel (" + str(p % width) + ", " + str(p / width) +
+                         ") is in no part: the parts do not cover the image");
+    }
+}
+
+} // namespace
+
 Image
 mergeParts(const std::vector<Image>& parts, const std::vector<std::string>& names)
 {
@@ -41,43 +86,34 @@ mergeParts(const std::vector<Image>& parts, const std::vector<std::string>& name
     for (const auto& layer : first.layers) {
         whole.layers.emplace_back(layer.first, std::vector<float>(whole.rgba.size() / 4, 0.0f));
     }
-    std::vector<std::uint8_t> covered(whole.rgba.size() / 4, 0);
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-        const Image& part = parts[k];
-        const std::string& name = names.at(k);
-        if (part.displayWidth != whole.width || part.displayHeight != whole.height) {
-            throw InputError(name + ": a part of a " + str(part.displayWidth) + "x" + str(part.displayHeight) +
-                             " image, not of " + str(whole.width) + "x" + str(whole.height) + " like " + names[0]);
+    auto layersOf = [](const Image& image) {
+        std::vector<std::string> names;
+        for (const auto& layer : image.layers) names.push_back(layer.first);
+        return names;
+    };
+    stitch(whole, parts, names, layersOf, [&](const Image& part, int i, int j, std::size_t p) {
+        std::copy_n(part.pixel(i, j), 4, whole.pixel(i, j));
+        for (std::size_t l = 0; l < part.layers.size(); ++l) {
+            whole.layers[l].second[p] = part.layers[l].second[part.indexOf(i, j)];
         }
-        if (part.window.empty() || !part.window.inside(whole.width, whole.height)) {
-            throw InputError(name + ": its pixels lie outside its image");
-        }
-        bool sameLayers = part.layers.size() == first.layers.size();
-        for (std::size_t l = 0; sameLayers && l < part.layers.size(); ++l) {
-            sameLayers = part.layers[l].first == first.layers[l].first;
-        }
-        if (!sameLayers) throw InputError(name + ": its layers differ from those of " + names[0]);
-        const PixelRect& w = part.window;
-        for (int j = w.y0; j < w.y1; ++j) {
-            for (int i = w.x0; i < w.x1; ++i) {
-                const std::size_t p = whole.indexOf(i, j);
-                if (covered[p]) {
-                    throw InputError(name + ": pixel (" + str(i) + ", " + str(j) + ") is in another part too");
-                }
-                covered[p] = 1;
-                std::copy_n(part.pixel(i, j), 4, whole.pixel(i, j));
-                for (std::size_t l = 0; l < part.layers.size(); ++l) {
-                    whole.layers[l].second[p] = part.layers[l].second[part.indexOf(i, j)];
-                }
-            }
-        }
-    }
-    const auto hole = std::find(covered.begin(), covered.end(), 0);
-    if (hole != covered.end()) {
-        const std::size_t p = std::size_t(hole - covered.begin());
-        throw InputError("zeta merge: pixel (" + str(p % whole.width) + ", " + str(p / whole.width) +
-                         ") is in no part: the parts do not cover the image");
-    }
+    });
+    return whole;
+}
+
+DeepImage
+mergeDeepParts(const std::vector<DeepImage>& parts, const std::vector<std::string>& names)
+{
+    if (parts.empty()) throw InputError("zeta merge: no parts given");
+    const DeepImage& first = parts.front();
+    DeepImage whole(first.displayWidth, first.displayHeight, PixelRect{0, 0, first.displayWidth, first.displayHeight});
+    whole.metadata = first.metadata;
+    whole.camera = first.camera;
+    whole.layers = first.layers;
+    stitch(whole, parts, names, [](const DeepImage& image) { return image.layers; },
+           [&](const DeepImage& part, int i, int j, std::size_t) {
+               whole.at(i, j) = part.at(i, j);
+               whole.layersAt(i, j) = part.layersAt(i, j);
+           });
     return whole;
 }
 

@@ -2,6 +2,8 @@
 /// @file ray_aovs.h
 /// @brief What a ray accumulates for the AOV layers beside its colour (aov.h names them).
 
+#include "integrate/ray_steps.h"
+
 #include <openvdb/openvdb.h>
 
 #include <cmath>
@@ -19,7 +21,8 @@ struct NoAovs {
 /// after the first.
 /// @details Distances are world distances from the eye. Opacity is 1 - mean(T) over the
 /// channels; within a step T is taken as exponential in t, so the half-opacity distance is
-/// interpolated between the step's ends.
+/// interpolated between the step's ends. For a deep image the ray also records its steps
+/// (recordSteps), at view-axis distances, with the layers the deep image holds.
 struct RayAovs {
     static constexpr bool kEnabled = true;
 
@@ -35,12 +38,33 @@ struct RayAovs {
     /// The opacity the depth layer marks.
     static constexpr double kDepthOpacity = 0.5;
 
+    /// The layers a deep image holds beside colour and opacity, each RGB.
+    struct DeepLayers {
+        bool emission = false, scatter = false;
+        bool perLight = false;  ///< a scatter layer per light
+    };
+    bool recordSteps = false;  ///< record the ray's steps for its deep pixel
+    DeepLayers deepLayers;
+    DeepSteps steps;           ///< the ray's steps, with deepLayers' values each
+
     explicit RayAovs(std::size_t lights = 0) : scatterPerLight(lights) {}
 
-    /// Start a ray whose lattice t = 0 lies @a eyeDistance from the eye.
-    void reset(double eyeDistance)
+    /// Record steps with @a layers (for @a lights lights) from now on.
+    void recordDeep(const DeepLayers& layers, std::size_t lights)
+    {
+        recordSteps = true;
+        deepLayers = layers;
+        steps.stride = 3 * ((layers.emission ? 1 : 0) + (layers.scatter ? 1 : 0) + (layers.perLight ? lights : 0));
+    }
+
+    /// Start a ray whose lattice t = 0 lies @a eyeDistance from the eye; @a viewCosine is its
+    /// direction's cosine with the view axis (a step's view-axis distances are its ray
+    /// distances times it).
+    void reset(double eyeDistance, double viewCosine = 1.0)
     {
         mEyeDistance = eyeDistance;
+        mViewCosine = viewCosine;
+        steps.clear();
         emission = scatter = openvdb::Vec3d(0.0);
         for (auto& s : scatterPerLight) s = openvdb::Vec3d(0.0);
         halfOpacityDistance = kNever;
@@ -64,11 +88,28 @@ struct RayAovs {
         }
     }
 
+    /// @brief A step over [t, t + length), lattice time, of its own colour gEmission + gScatter
+    /// and opacity @a alpha, recorded for the deep pixel; @a perLight(l) is light l's part of gScatter.
+    template <typename PerLightF>
+    void addStep(double t, double length, const openvdb::Vec3d& gEmission, const openvdb::Vec3d& gScatter,
+                 double alpha, PerLightF&& perLight)
+    {
+        const double z0 = (mEyeDistance + t) * mViewCosine, z1 = (mEyeDistance + t + length) * mViewCosine;
+        steps.steps.push_back(DeepStep{z0, z1, gEmission + gScatter, alpha});
+        auto push = [&](const openvdb::Vec3d& v) { steps.layers.insert(steps.layers.end(), {v[0], v[1], v[2]}); };
+        if (deepLayers.emission) push(gEmission);
+        if (deepLayers.scatter) push(gScatter);
+        if (deepLayers.perLight) {
+            for (std::size_t l = 0; l < scatterPerLight.size(); ++l) push(perLight(l));
+        }
+    }
+
     /// Mean distance of the ray's opacity, or kNever if it gathered none.
     double meanDistance() const { return opacity > 0.0 ? opacityWeightedDistance / opacity : kNever; }
 
 private:
     double mEyeDistance = 0.0;
+    double mViewCosine = 1.0;
 };
 
 } // namespace zeta

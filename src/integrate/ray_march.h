@@ -149,6 +149,14 @@ addSample(BasicRayResult<SpectrumT>& r, const MediumSample<SpectrumT>& m, const 
             }
         }
         aov.attenuate(t, dt, t + 0.5 * dt, meanChannel(T0), meanChannel(r.T));
+        if (aov.recordSteps) {
+            aov.addStep(t, dt, gEmission, gScatter, meanChannel(omz), [&](std::size_t l) {
+                if constexpr (MediumT::kScatter) {
+                    if (m.perLight) return openvdb::Vec3d(m.perLight[l] * toRgb(w));
+                }
+                return openvdb::Vec3d(0.0);
+            });
+        }
     }
 }
 
@@ -221,6 +229,11 @@ addHomogeneousRun(BasicRayResult<SpectrumT>& r, std::int64_t n, const MediumSamp
                                   ? 1.0 / k - length * std::exp(-k * length) / -std::expm1(-k * length)
                                   : 0.5 * length;
         aov.attenuate(t, length, t + centre, meanChannel(T0), meanChannel(r.T));
+        if (aov.recordSteps) {
+            // A run's medium is the background: lights that meet a non-zero one walk whole rays.
+            aov.addStep(t, length, openvdb::Vec3d(gEmission * series), openvdb::Vec3d(gScatter * series),
+                        meanChannel(nOmz), [](std::size_t) { return openvdb::Vec3d(0.0); });
+        }
     }
     if (opaque) terminated = minTransmittance > 0.0;
     return terminated;

@@ -12,6 +12,7 @@
 #include "integrate/ray_march.h"
 #include "integrate/scene_medium.h"
 #include "integrate/shadow_march.h"
+#include "render/deep_pixel.h"
 #include "render/pixel_loop.h"
 #include "render/render_budget.h"
 #include "render/shadow_lookup.h"
@@ -30,7 +31,9 @@
 #include <openvdb/openvdb.h>
 #include <tbb/enumerable_thread_specific.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <type_traits>
 #include <vector>
@@ -49,6 +52,8 @@ struct KernelContext {
     // Image and camera.
     Camera camera;
     openvdb::Vec3d I0{0.0};              ///< background radiance behind the volume
+    double clipNear = 0.0;               ///< world distances along the view axis: the march
+    double clipFar = std::numeric_limits<double>::infinity();  ///< covers [clipNear, clipFar] only
     double offset = 0.5;                 ///< lattice offset within a step, when not jittered
     bool jitter = false;                 ///< draw the offset per pixel instead
     std::uint64_t seed = 0;              ///< of the jitter
@@ -94,6 +99,11 @@ struct KernelContext {
     // Outputs.
     Image* image = nullptr;
     bool aovPerLight = false;            ///< one scatter layer per light
+    /// The deep image, if one is asked for (the kernels with AOVs record steps): its samples,
+    /// at most deepSamples a pixel, and its layers.
+    DeepImage* deep = nullptr;
+    int deepSamples = 0;
+    RayAovs::DeepLayers deepLayers;
     float* layer(const char* name) const;
     const RenderControl* control = nullptr;  ///< progress per tile; a raised token skips the rest
 };
@@ -134,7 +144,18 @@ pixelRay(const KernelContext& c, int i, int j)
     const openvdb::Vec3d o = c.map->applyInverseMap(p.world.origin);
     const openvdb::Vec3d d = c.map->applyInverseJacobian(p.world.dir);
     double t0, t1;
-    if (clipToBox(o, d, c.box, t0, t1)) {
+    bool hit = clipToBox(o, d, c.box, t0, t1);
+    if (hit) {
+        // The clip planes in ray distance (the ray's cosine with the view axis is > 0). Why
+        // the far plane shortens the lattice and the near one moves it: samples in front of
+        // the far plane stay where the unclipped render takes them, and its last step is cut
+        // at the plane with its exact zeta; a lattice cannot start mid-step.
+        const double cosView = p.world.dir.dot(c.camera.forward());
+        t0 = std::max(t0, c.clipNear / cosView);
+        t1 = std::min(t1, c.clipFar / cosView);
+        hit = t0 <= t1;
+    }
+    if (hit) {
         const double offset = c.jitter ? jitterOffset(c.seed, i, j) : c.offset;
         p.lattice = RayLattice{o + d * t0, d, t1 - t0, c.dt, offset};
         p.eyeDistance = t0;
@@ -239,7 +260,7 @@ tracePixel(const KernelContext& c, WorkerT& w, const AovLayers& layers, int i, i
     BasicRayResult<Spectrum> r;
     if (pr.lattice) {
         const RayLattice& ray = *pr.lattice;
-        if constexpr (Aovs) w.aov.reset(pr.eyeDistance);
+        if constexpr (Aovs) w.aov.reset(pr.eyeDistance, pr.world.dir.dot(c.camera.forward()));
         w.medium.beginRay(pr.world.dir);
         if (w.spans && !c.wholeRays) {
             w.spans->start(ray.entry, ray.dir, ray.length);
@@ -257,7 +278,10 @@ tracePixel(const KernelContext& c, WorkerT& w, const AovLayers& layers, int i, i
     float* px = c.image->pixel(i, j);
     px[0] = float(rgb[0]), px[1] = float(rgb[1]), px[2] = float(rgb[2]);
     px[3] = float(meanChannel(r.alpha));
-    if constexpr (Aovs) writeAovs(layers, c.image->indexOf(i, j), T, w.aov, r);
+    if constexpr (Aovs) {
+        writeAovs(layers, c.image->indexOf(i, j), T, w.aov, r);
+        if (c.deep) mergeDeepSteps(w.aov.steps, c.deepSamples, c.deep->at(i, j), c.deep->layersAt(i, j));
+    }
 }
 
 
@@ -371,6 +395,7 @@ Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::runPath(cons
         Worker& w = workers.local();
         if constexpr (Aovs) {
             if (w.aov.scatterPerLight.size() != lightCount) w.aov.scatterPerLight.resize(lightCount);
+            if (c.deep && !w.aov.recordSteps) w.aov.recordDeep(c.deepLayers, lightCount);
         }
         for (int i = x0; i < x1; ++i) detail::tracePixel<RuleT, Spectrum, Aovs>(c, w, layers, i, j, s);
     });

@@ -1,6 +1,7 @@
 #include "render/render_budget.h"
 
 #include "core/format.h"
+#include "render/deep_pixel.h"
 #include "zeta/error.h"
 
 #include <unistd.h>
@@ -20,6 +21,8 @@ constexpr double kCacheBytesPerLeaf = 512.0 * sizeof(float) * 1.5;
 /// A shadow map holds a float per node over the mask's leaves, its blocks' aprons adding 729/512
 /// (shadow_map.h); nodes per voxel are 1 / (step^2 * shadow step).
 constexpr double kMapBytesPerLeafVoxelNode = 1.5 * (729.0 / 512.0) * sizeof(float);
+/// A deep pixel's two vectors (samples and layer values), before what they hold.
+constexpr double kDeepPixelBytes = 2.0 * sizeof(std::vector<float>);
 
 std::string
 gib(double bytes)
@@ -61,6 +64,12 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
         const openvdb::Vec3d d = voxels.dim().asVec3d();
         const double diagonal = d.length();  // voxels
         b.samples = double(b.pixels) * std::ceil(diagonal / s.stepVoxels);
+        if (s.deep) {
+            // A deep pixel holds at most its samples, and at most a sample a step (and its last, shorter one).
+            const double perPixel = std::min(double(s.deepSamples), std::ceil(diagonal / s.stepVoxels) + 1.0);
+            const double layerBytes = double(deepLayerNames(s, lights ? scene.lights.size() : 0).size()) * sizeof(float);
+            b.deepBytes = double(b.pixels) * (kDeepPixelBytes + perPixel * (sizeof(DeepSample) + layerBytes));
+        }
         if (lights && s.shadows == ShadowMode::Exact) {
             b.samples *= 1.0 + double(scene.lights.size()) * std::ceil(diagonal / s.shadowStepVoxels);
         }
@@ -98,10 +107,12 @@ checkBudget(const RenderBudget& b, const RenderSettings& s, std::uint64_t machin
         if (b.brickBytes > 0.0) why += ", leaf bricks " + gib(b.brickBytes);
         if (b.cacheBytes > 0.0) why += ", shadow caches " + gib(b.cacheBytes);
         if (b.mapBytes > 0.0) why += ", shadow maps " + gib(b.mapBytes);
+        if (b.deepBytes > 0.0) why += ", deep image " + gib(b.deepBytes);
         why += ") but this machine has " + gib(double(machineBytes));
         std::string fit;
         if (b.denseBytes > 0.5 * double(machineBytes)) fit = "; drop --dense (the sparse path stores the leaves only)";
         else if (b.imageBytes > 0.5 * double(machineBytes)) fit = "; render it as --tile parts and zeta merge them";
+        else if (b.deepBytes > 0.5 * double(machineBytes)) fit = "; use fewer --deep-samples, or --tile parts";
         else if (b.cacheBytes > 0.0) fit = "; use --shadows exact";
         else if (b.mapBytes > 0.0) fit = "; use a coarser --step or --shadows exact";
         throw InputError(res + (s.dense ? " --dense" : "") + ": " + why + fit);

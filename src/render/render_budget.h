@@ -18,11 +18,12 @@ namespace zeta {
 struct RenderBudget {
     std::uint64_t pixels = 0;  ///< held by the image (a crop's only)
     double imageBytes = 0.0, denseBytes = 0.0, brickBytes = 0.0, cacheBytes = 0.0, mapBytes = 0.0;
+    double deepBytes = 0.0;  ///< the deep image, if every pixel held its most samples
     /// Primary samples if every ray crossed the support box's diagonal (times the shadow
     /// samples of a diagonal per light with exact shadows).
     double samples = 0.0;
 
-    double bytes() const { return imageBytes + denseBytes + brickBytes + cacheBytes + mapBytes; }
+    double bytes() const { return imageBytes + denseBytes + brickBytes + cacheBytes + mapBytes + deepBytes; }
 };
 
 /// @brief The budget of rendering @a scene with @a s into an image of @a layers AOV channels.

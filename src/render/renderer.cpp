@@ -3,6 +3,7 @@
 #include "core/format.h"
 #include "core/stopwatch.h"
 #include "render/arena.h"
+#include "render/deep_pixel.h"
 #include "render/kernels.h"
 #include "render/render_budget.h"
 #include "render/shadow_cache.h"
@@ -111,11 +112,22 @@ checkRuleFits(const RenderSettings& s, const EffectSet& e)
 {
     if (s.quadrature == Quadrature::Riemann) return;
     const bool greyConstantSource = !e.chromatic && !e.emission && !e.transfer && !e.lights;
-    if (!greyConstantSource || !s.aovs.empty()) {
+    if (!greyConstantSource || !s.aovs.empty() || s.deep) {
         throw InputError(std::string("--quadrature ") + std::string(nameOf(s.quadrature)) +
                          ": this rule is kept for the accuracy study's grey constant-source model; a scene with "
-                         "lights, emission grids, a transfer function, RGB extinction or AOVs renders with riemann");
+                         "lights, emission grids, a transfer function, RGB extinction, AOVs or a deep image renders "
+                         "with riemann");
     }
+}
+
+/// A deep sample holds one opacity: RGB extinction would need one per channel.
+void
+checkDeepFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene)
+{
+    if (!s.deep || !e.chromatic) return;
+    const Medium& m = scene.medium;
+    throw InputError("--deep: the extinction differs between R, G and B (" + str(m.sigmaA + m.sigmaS) +
+                     "), and a deep sample holds one opacity; give the medium a grey extinction");
 }
 
 } // namespace
@@ -145,6 +157,8 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     result.camera = Camera::resolve(s.camera, worldBoxOf(valueVoxels, transform), s.width, s.height);
     c.camera = result.camera;
     c.I0 = s.background;
+    c.clipNear = s.camera.clipNear;
+    c.clipFar = s.camera.clipFar;
     c.offset = s.offset;
     c.jitter = s.jitter;
     c.seed = s.seed;
@@ -165,10 +179,18 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
 /// @details Why after the setup: the setup's temporaries (the span mask of a production cache)
 /// are freed by then, so the image's memory does not add to theirs at the process's peak.
 void
-imageOf(RenderResult& result, const VolumeScene& scene, const RenderSettings& s, const EffectSet& effects)
+imageOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const RenderSettings& s,
+        const EffectSet& effects)
 {
+    const std::size_t lights = effects.lights ? scene.lights.size() : 0;
     result.image = s.crop ? Image(s.width, s.height, *s.crop) : Image(s.width, s.height);
-    addAovLayers(result.image, s, effects.lights ? scene.lights.size() : 0);
+    addAovLayers(result.image, s, lights);
+    if (!s.deep) return;
+    result.deep = DeepImage(s.width, s.height, s.crop ? *s.crop : PixelRect{0, 0, s.width, s.height});
+    result.deep->layers = deepLayerNames(s, lights);
+    c.deep = &*result.deep;
+    c.deepSamples = s.deepSamples;
+    c.deepLayers = RayAovs::DeepLayers{wants(s, "emission"), wants(s, "scatter"), wants(s, "scatter") && lights > 1};
 }
 
 /// The medium's terms: extinction per value, albedo, constants, and the tables of the
@@ -327,7 +349,8 @@ sideMemoryOf(RenderStats& stats, const FrameResources& r)
 RenderStats
 runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
 {
-    const bool aovs = !s.aovs.empty();
+    // A deep image takes the kernels with AOVs: they record each ray's steps.
+    const bool aovs = !s.aovs.empty() || s.deep;
     if (effects.transfer) return runTransferFunction(c, aovs);
     if (effects.lights) return runSingleScattering(c, effects);
     return runEmissionAbsorption(c, effects, s.quadrature, aovs);
@@ -354,6 +377,10 @@ metadataOf(const VolumeScene& scene, const RenderSettings& s, const KernelContex
         {"zeta:minTransmittance", str(s.minTransmittance)},
         {"zeta:path", s.dense ? "dense" : "sparse"},
         {"zeta:camera", result.camera.describe()}};
+    if (s.camera.clipNear > 0.0 || std::isfinite(s.camera.clipFar)) {
+        md.emplace_back("zeta:clip", str(s.camera.clipNear) + "," + str(s.camera.clipFar) + " along the view axis");
+    }
+    if (s.deep) md.emplace_back("zeta:deepSamples", str(s.deepSamples));
     if (effects.lights) {
         md.emplace_back("zeta:shadows", std::string(nameOf(s.shadows)) + ", step " + str(s.shadowStepVoxels) + " voxels");
     }
@@ -368,6 +395,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     scene.validate();
     const EffectSet effects = scene.effects();
     checkRuleFits(s, effects);
+    checkDeepFits(s, effects, scene);
     // Refuse what would need more memory or time than sensible before allocating any of it.
     Image probe;  // 0 pixels: counts the AOV channels only
     addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);
@@ -386,7 +414,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     if (resources.topology) resources.topology->dropMask();
     const double setupSeconds = secondsSince(tSetup);
     control.check();
-    imageOf(result, scene, s, effects);
+    imageOf(c, result, scene, s, effects);
 
     const auto t0 = Clock::now();
     result.stats = runKernel(c, effects, s);
@@ -398,6 +426,10 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     result.stats.effects = effects.describe(scene);
     result.image.metadata = metadataOf(scene, s, c, result, effects);
     result.image.camera = c.camera.exrCamera();
+    if (result.deep) {
+        result.deep->metadata = result.image.metadata;
+        result.deep->camera = result.image.camera;
+    }
     return result;
 }
 

@@ -5,14 +5,18 @@
 #include "render/volume_scene.h"
 #include "zeta/camera.h"
 #include "zeta/control.h"
+#include "zeta/deep_image.h"
 #include "zeta/image.h"
 #include "zeta/settings.h"
 #include "zeta/stats.h"
+
+#include <optional>
 
 namespace zeta {
 
 struct RenderResult {
     Image image;
+    std::optional<DeepImage> deep;  ///< settings.deep: the deep image (its window the image's)
     RenderStats stats;
     Camera camera;
 };

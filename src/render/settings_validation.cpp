@@ -43,6 +43,9 @@ validate(const RenderSettings& s)
     if (s.threads < 0 || s.threads > kMaxThreads) {
         fail("--threads " + str(s.threads) + ": must be 0 (all cores) to " + str(kMaxThreads));
     }
+    if (s.deepSamples < 1 || s.deepSamples > kMaxDeepSamples) {
+        fail("--deep-samples " + str(s.deepSamples) + ": must be 1 to " + str(kMaxDeepSamples));
+    }
     for (const auto& a : s.aovs) {
         if (!isAovName(a)) fail("--aov " + a + ": unknown layer (known: " + joinNames(aovNames(), ", ") + ")");
     }
@@ -55,6 +58,9 @@ validate(const RenderSettings& s)
     }
     if (c.orthoWidth && !(*c.orthoWidth > 0.0 && std::isfinite(*c.orthoWidth))) {
         fail("--ortho " + str(*c.orthoWidth) + ": must be > 0");
+    }
+    if (!(c.clipNear >= 0.0 && std::isfinite(c.clipNear) && c.clipFar > c.clipNear)) {
+        fail("--clip " + str(c.clipNear) + "," + str(c.clipFar) + ": must be NEAR,FAR with 0 <= NEAR < FAR");
     }
     if (c.eye && !isFinite(*c.eye)) fail("--eye " + str(*c.eye) + ": must be finite");
     if (c.lookat && !isFinite(*c.lookat)) fail("--lookat " + str(*c.lookat) + ": must be finite");

@@ -177,12 +177,18 @@ parseLights(const Node& n)
 void
 parseCamera(const Node& n, CameraSettings& c)
 {
-    n.requireObject({"eye", "lookat", "up", "fov", "ortho"});
+    n.requireObject({"eye", "lookat", "up", "fov", "ortho", "clip"});
     if (const auto f = n.get("eye")) c.eye = readVec3(*f);
     if (const auto f = n.get("lookat")) c.lookat = readVec3(*f);
     if (const auto f = n.get("up")) c.up = readDirection(*f);
     if (const auto f = n.get("fov")) c.fovDegrees = readNumber(*f, kFieldOfView);
     if (const auto f = n.get("ortho")) c.orthoWidth = readNumber(*f, kPositive);
+    if (const auto f = n.get("clip")) {
+        f->requireArray("2 numbers [near, far], distances along the view axis", 2);
+        c.clipNear = readNumber(f->item(0), kNonNegative);
+        c.clipFar = readNumber(f->item(1), kPositive);
+        if (!(c.clipFar > c.clipNear)) f->item(1).fail("the far plane must lie beyond the near one");
+    }
     if (n.get("fov") && n.get("ortho")) {
         n.failMember("ortho", "an orthographic camera has no field of view: remove camera.fov");
     }
@@ -192,7 +198,7 @@ void
 parseRender(const Node& n, RenderSettings& s)
 {
     n.requireObject({"resolution", "sampler", "quadrature", "zeta", "simd", "table_size", "step", "offset", "jitter", "seed",
-                     "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads"});
+                     "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads", "deep_samples"});
     if (const auto f = n.get("resolution")) {
         f->requireArray("2 integers [width, height]", 2);
         s.width = int(readInteger(f->item(0), 1, kMaxImageSide));
@@ -215,6 +221,7 @@ parseRender(const Node& n, RenderSettings& s)
     if (const auto f = n.get("shadow_step")) s.shadowStepVoxels = readNumber(*f, kPositive);
     if (const auto f = n.get("dense")) s.dense = readBool(*f);
     if (const auto f = n.get("threads")) s.threads = int(readInteger(*f, 0, kMaxThreads));
+    if (const auto f = n.get("deep_samples")) s.deepSamples = int(readInteger(*f, 1, kMaxDeepSamples));
     if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
         n.failMember("quadrature",
                      "\"exact\" integrates piecewise-constant voxels: it needs render.sampler \"nearest\"");
@@ -243,9 +250,9 @@ parseOutputs(const Node& n, const fs::path& baseDir)
     std::vector<Output> outputs;
     for (std::size_t i = 0; i < n.value.size(); ++i) {
         const Node o = n.item(i);
-        o.requireObject({"path", "aovs", "half", "compression"});
+        o.requireObject({"path", "aovs", "half", "compression", "deep"});
         const Node path = o.require("path");
-        Output out{resolve(baseDir, readString(path)), {}, {}};
+        Output out{resolve(baseDir, readString(path)), {}, {}, false};
         std::string ext = fs::path(out.path).extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
         if (ext != ".exr" && ext != ".png") path.fail("expected a .exr or .png file, got " + shown(path.value));
@@ -255,6 +262,13 @@ parseOutputs(const Node& n, const fs::path& baseDir)
         if (const auto f = o.get("compression")) out.exr.compression = readChoice<ExrCompression>(*f);
         for (const char* key : {"half", "compression"}) {
             if (ext == ".png" && o.get(key)) o.failMember(key, "a PNG has no EXR format; give it to an .exr output");
+        }
+        if (const auto f = o.get("deep")) out.deep = readBool(*f);
+        if (out.deep && ext == ".png") o.failMember("deep", "a deep image is an .exr");
+        if (out.deep && out.exr.half) o.failMember("half", "deep samples stay float (their Z and ZBack need it)");
+        if (out.deep && o.get("compression") && out.exr.compression != ExrCompression::None &&
+            out.exr.compression != ExrCompression::Zips && out.exr.compression != ExrCompression::Zip) {
+            o.failMember("compression", "a deep EXR takes \"none\" or \"zips\" (OpenEXR codes deep data with no other)");
         }
         for (std::size_t j = 0; j < outputs.size(); ++j) {
             if (fs::path(outputs[j].path).lexically_normal() == fs::path(out.path).lexically_normal()) {

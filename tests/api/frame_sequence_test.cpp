@@ -89,7 +89,7 @@ sequenceJob(const std::string& dir)
     job.scene.settings.width = 32;
     job.scene.settings.height = 24;
     job.scene.volume.file = dir + "/fog.####.vdb";
-    job.scene.outputs = {Output{dir + "/out/fog.$F4.exr", {"transmittance"}, {}}};
+    job.scene.outputs = {Output{dir + "/out/fog.$F4.exr", {"transmittance"}, {}, false}};
     fs::create_directories(dir + "/out");
     return job;
 }
@@ -182,7 +182,7 @@ TEST(Sequence, RefusesPathsWithoutAFramePattern)
     const std::string dir = scratchFolder();
     RenderJob job = sequenceJob(dir);
     SequenceOptions o;
-    job.scene.outputs = {Output{dir + "/out/still.exr", {}, {}}};
+    job.scene.outputs = {Output{dir + "/out/still.exr", {}, {}, false}};
     EXPECT_THROW(run(job, o), InputError);
     job = sequenceJob(dir);
     job.scene.volume.file = dir + "/fog.vdb";

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace zeta::test {
@@ -51,6 +52,34 @@ TEST(DeepExr, ReadsBackEverySampleOfACropWithItsMetadataAndCamera)
         EXPECT_EQ(back.metadata[0].second, "test");
         EXPECT_TRUE(back.camera == image.camera);
     }
+}
+
+TEST(DeepExr, LayersReadBackValueForValueAndFlattenAsTheColourDoes)
+{
+    DeepImage image = cropped();
+    image.layers = {"emission.B", "emission.G", "emission.R"};
+    for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+        for (std::size_t k = 0; k < image.pixels[p].size() * 3; ++k) image.layerValues[p].push_back(0.01f * float(p + k));
+    }
+    const std::string path = scratchFolder() + "/layers.exr";
+    writeDeepExr(image, path);
+    const DeepImage back = readDeepExr(path);
+    EXPECT_EQ(back.layers, image.layers);
+    EXPECT_EQ(back.layerValues, image.layerValues);
+    // A layer equal to the colour's R flattens to the flattened R, held out or not.
+    for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+        for (std::size_t k = 0; k < image.pixels[p].size(); ++k) image.layerValues[p][3 * k] = image.pixels[p][k].R;
+    }
+    for (const std::optional<double> holdout : {std::optional<double>(), std::optional<double>(2.3)}) {
+        const Image flat = flattenDeepImage(image, holdout);
+        EXPECT_EQ(flat.window, image.window);
+        ASSERT_EQ(flat.layers.size(), 3u);
+        for (std::size_t p = 0; p < image.pixels.size(); ++p) {
+            EXPECT_FLOAT_EQ(flat.layers[0].second[p], flat.rgba[4 * p]) << p;
+        }
+    }
+    image.layerValues[3].pop_back();
+    EXPECT_THROW(writeDeepExr(image, path), InputError);
 }
 
 TEST(DeepExr, AFlatFileIsNotDeepAndLossyCodecsAreRefused)

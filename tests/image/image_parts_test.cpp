@@ -152,7 +152,7 @@ TEST(Crop, PartsKeepTheirWindowsThroughExr)
     job.scene.settings.aovs = {"transmittance"};
     // OpenEXR keeps channels sorted by name: compare with the whole render as a file too.
     const std::string dir = scratchFolder();
-    writeOutputs(render(VolumeGrids{grid}, job), {Output{dir + "/whole.exr", {"transmittance"}, {}}});
+    writeOutputs(render(VolumeGrids{grid}, job), {Output{dir + "/whole.exr", {"transmittance"}, {}, false}});
     const Image whole = readExr(dir + "/whole.exr");
     EXPECT_TRUE(whole.whole());
     std::vector<Image> parts;
@@ -161,7 +161,7 @@ TEST(Crop, PartsKeepTheirWindowsThroughExr)
         part.scene.settings.crop = tileOf(i, 3, 40, 30);
         RenderOutput out = render(VolumeGrids{grid}, part);
         const std::string path = dir + "/part" + std::to_string(i) + ".exr";
-        writeOutputs(out, {Output{path, {"transmittance"}, {}}});
+        writeOutputs(out, {Output{path, {"transmittance"}, {}, false}});
         parts.push_back(readExr(path));
         EXPECT_EQ(parts.back().window, *part.scene.settings.crop);
         EXPECT_EQ(parts.back().displayWidth, 40);

@@ -1,7 +1,7 @@
 /// @file deep_pixel_test.cpp
 /// @brief A ray's steps merged into its deep pixel: at most N samples, sorted and
-/// non-overlapping with Z < ZBack, their composite the steps' own, each but the last carrying
-/// at most its share of the pixel's opacity (or one step's, where one step holds more).
+/// non-overlapping with Z < ZBack, their composite the steps' own, each carrying at most its
+/// share of the pixel's opacity and its first step's.
 
 #include "render/deep_pixel.h"
 
@@ -66,9 +66,7 @@ TEST(DeepPixel, MergedSamplesFlattenToTheStepsCompositeWithinTheirBudget)
             for (std::size_t i = 0; i < out.size(); ++i) {
                 EXPECT_LT(out[i].Z, out[i].ZBack);
                 if (i > 0) EXPECT_LE(out[i - 1].ZBack, out[i].Z) << "sorted, not overlapping";
-                if (i + 1 < out.size()) {
-                    EXPECT_LE(front * out[i].A, std::max((1.0 - T) / budget, maxStepShare) + 1e-7) << "sample " << i;
-                }
+                EXPECT_LE(front * out[i].A, (1.0 - T) / budget + maxStepShare + 1e-7) << "sample " << i;
                 front *= 1.0 - out[i].A;
             }
         }

@@ -163,6 +163,19 @@ TEST(SceneFile, FullExampleFillsEveryField)
     EXPECT_TRUE(s.outputs[1].aovs.empty());
 }
 
+TEST(SceneFile, DeepOutputsSamplesAndClipPlanes)
+{
+    const Scene s = parse(withVolume(R"("camera": {"clip": [2, 7.5]}, "render": {"deep_samples": 12},
+        "outputs": [{"path": "/abs/a.exr"}, {"path": "/abs/deep.exr", "deep": true, "aovs": ["emission"]}])"));
+    EXPECT_EQ(s.settings.camera.clipNear, 2.0);
+    EXPECT_EQ(s.settings.camera.clipFar, 7.5);
+    EXPECT_EQ(s.settings.deepSamples, 12);
+    ASSERT_EQ(s.outputs.size(), 2u);
+    EXPECT_FALSE(s.outputs[0].deep);
+    EXPECT_TRUE(s.outputs[1].deep);
+    EXPECT_EQ(s.outputs[1].aovs, std::vector<std::string>{"emission"});
+}
+
 TEST(SceneFile, OrthographicCamera)
 {
     const Scene s = parse(withVolume(R"("camera": {"ortho": 12.5})"));
@@ -312,13 +325,16 @@ TEST(SceneFile, RelativePathsResolveAgainstTheSceneFolder)
 
 TEST(SceneFile, ExampleScenesAreValid)
 {
-    for (const char* name : {"smoke_lit.json", "fire_blackbody.json", "sphere_transfer.json"}) {
-        SCOPED_TRACE(name);
-        const fs::path path = fs::path(ZETA_REPO_ASSETS) / "scenes" / name;
+    int scenes = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(ZETA_REPO_ASSETS) / "scenes")) {
+        const fs::path& path = entry.path();
+        SCOPED_TRACE(path.string());
+        ++scenes;
         const Scene s = loadSceneFile(path.string());
         EXPECT_FALSE(s.outputs.empty());
         EXPECT_TRUE(fs::exists(s.volume.file)) << s.volume.file;
     }
+    EXPECT_GE(scenes, 6);
 }
 
 TEST(SceneFile, SyntaxErrorsGiveLineAndColumn)
@@ -457,7 +473,13 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
         {withVolume(R"("ambient": -1)"), "scene.json: ambient: -1 is out of range [0, inf)"},
         // camera
         {withVolume(R"("camera": {"fovv": 40})"),
-         "scene.json: camera.fovv: unknown key (known: eye, lookat, up, fov, ortho)"},
+         "scene.json: camera.fovv: unknown key (known: eye, lookat, up, fov, ortho, clip)"},
+        {withVolume(R"("camera": {"clip": [5]})"),
+         "scene.json: camera.clip: expected 2 numbers [near, far], distances along the view axis, got an array of 1"},
+        {withVolume(R"("camera": {"clip": [5, 2]})"),
+         "scene.json: camera.clip[1]: the far plane must lie beyond the near one"},
+        {withVolume(R"("camera": {"clip": [-1, 2]})"), "scene.json: camera.clip[0]: -1 is out of range [0, inf)"},
+        {withVolume(R"("camera": {"clip": [0, 0]})"), "scene.json: camera.clip[1]: 0 is out of range (0, inf)"},
         {withVolume(R"("camera": {"fov": 180})"), "scene.json: camera.fov: 180 is out of range (0, 180)"},
         {withVolume(R"("camera": {"fov": 0})"), "scene.json: camera.fov: 0 is out of range (0, 180)"},
         {withVolume(R"("camera": {"ortho": 0})"), "scene.json: camera.ortho: 0 is out of range (0, inf)"},
@@ -487,6 +509,10 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
          "scene.json: render.min_transmittance: 1 is out of range [0, 1)"},
         {withVolume(R"("render": {"threads": 4097})"), "scene.json: render.threads: 4097 is out of range [0, 4096]"},
         {withVolume(R"("render": {"threads": -1})"), "scene.json: render.threads: -1 is out of range [0, 4096]"},
+        {withVolume(R"("render": {"deep_samples": 0})"),
+         "scene.json: render.deep_samples: 0 is out of range [1, 4096]"},
+        {withVolume(R"("render": {"deep_samples": 8.5})"),
+         "scene.json: render.deep_samples: expected an integer, got 8.5"},
         {withVolume(R"("render": {"seed": -1})"), "scene.json: render.seed: expected a non-negative integer, got -1"},
         {withVolume(R"("render": {"seed": 1.5})"),
          "scene.json: render.seed: expected a non-negative integer, got 1.5"},
@@ -513,7 +539,15 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
          "scene.json: outputs: expected an array of outputs, got an object"},
         {withVolume(R"("outputs": [{"aovs": []}])"), "scene.json: outputs[0].path: required"},
         {withVolume(R"("outputs": [{"path": "a.exr", "format": "exr"}])"),
-         "scene.json: outputs[0].format: unknown key (known: path, aovs, half, compression)"},
+         "scene.json: outputs[0].format: unknown key (known: path, aovs, half, compression, deep)"},
+        {withVolume(R"("outputs": [{"path": "a.exr", "deep": 1}])"),
+         "scene.json: outputs[0].deep: expected true or false, got 1"},
+        {withVolume(R"("outputs": [{"path": "a.png", "deep": true}])"),
+         "scene.json: outputs[0].deep: a deep image is an .exr"},
+        {withVolume(R"("outputs": [{"path": "a.exr", "deep": true, "half": true}])"),
+         "scene.json: outputs[0].half: deep samples stay float (their Z and ZBack need it)"},
+        {withVolume(R"("outputs": [{"path": "a.exr", "deep": true, "compression": "piz"}])"),
+         R"(scene.json: outputs[0].compression: a deep EXR takes "none" or "zips" (OpenEXR codes deep data with no other))"},
         {withVolume(R"("outputs": [{"path": "a.exr", "compression": "lzw"}])"),
          R"(scene.json: outputs[0].compression: expected one of "zip", "none", "zips", "piz", "dwaa", "dwab", got "lzw")"},
         {withVolume(R"("outputs": [{"path": "a.exr", "half": 1}])"),
