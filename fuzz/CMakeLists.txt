@@ -19,7 +19,7 @@ if(NOT BUILD_TESTING)
 endif()
 # The seeds tools/fuzz.sh starts each corpus from (those inside the repository).
 file(GLOB seeds_vdb_render "${PROJECT_SOURCE_DIR}/assets/*.vdb")
-file(GLOB seeds_scene_file "${PROJECT_SOURCE_DIR}/assets/scenes/*.json")
+file(GLOB seeds_scene_file "${PROJECT_SOURCE_DIR}/assets/scenes/*.json" "${CMAKE_CURRENT_SOURCE_DIR}/seeds/scene_file/*")
 file(GLOB seeds_cli_options "${CMAKE_CURRENT_SOURCE_DIR}/seeds/cli_options/*")
 foreach(target ${ZETA_FUZZ_TARGETS})
   add_executable(fuzz_replay_${target} ${target}_fuzzer.cpp replay_main.cpp)

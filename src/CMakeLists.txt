@@ -15,6 +15,7 @@ add_library(zeta_lib SHARED
   vdb/light_columns.cpp
   vdb/vdb_file.cpp
   generate/fractal_cloud.cpp
+  generate/cloud_velocity.cpp
   integrate/optical_table.cpp
   simd/simd_level.cpp
   simd/kernels_avx2.cpp
@@ -26,6 +27,8 @@ add_library(zeta_lib SHARED
   render/camera.cpp
   render/deep_pixel.cpp
   render/volume_scene.cpp
+  render/velocity_field.cpp
+  render/settings_fit.cpp
   render/pixel_loop.cpp
   render/kernel.cpp
   render/kernels_emission_absorption.cpp

@@ -51,6 +51,7 @@ else()
     render/camera_test.cpp
     render/deep_pixel_test.cpp
     render/deep_render_test.cpp
+    render/motion_blur_test.cpp
     render/effects_test.cpp
     render/shadow_map_test.cpp
     vdb_render/vdb_render_camera_test.cpp
@@ -78,6 +79,7 @@ else()
     cli/scene_cli_test.cpp
     cli/convert_cli_test.cpp
     cli/deep_cli_test.cpp
+    cli/motion_cli_test.cpp
     cli/fuzz_regression_test.cpp
     cli/front_end_cli_test.cpp
     cli/launcher_cli_test.cpp

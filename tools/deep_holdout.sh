@@ -20,7 +20,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 # The worst |diff| of `zeta diff A B`, and its RMS.
-worst() { "$zeta" diff "$1" "$2" | awk '/^max/ {m = $3; for (i = 5; i <= 9; i += 2) if ($i > m) m = $i} /^rms/ {r = $2} END {print m, r}'; }
+worst() { "$zeta" diff "$1" "$2" | awk '/^max/ {m = $4; for (i = 6; i <= 10; i += 2) if ($i > m) m = $i} /^rms/ {r = $2} END {print m, r}'; }
 
 "$zeta" render "$input" "${extra[@]}" -o "$work/flat.exr" --deep "$work/probe.exr" --deep-samples 4096 > /dev/null
 read -r zmin zmax < <("$zeta" diff "$work/flat.exr" "$work/probe.exr" | sed -n 's/.*, Z \([0-9.e+-]*\) to \([0-9.e+-]*\),.*/\1 \2/p')

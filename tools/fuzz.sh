@@ -43,7 +43,7 @@ fuzz() {
         head -c 65536 "$f" > "$corpus/seed-$(basename "$f")"
       done ;;
     scene_file)
-      cp -f assets/scenes/*.json "$corpus/" ;;
+      cp -f assets/scenes/*.json fuzz/seeds/scene_file/* "$corpus/" ;;
     cli_options)
       cp -f fuzz/seeds/cli_options/* "$corpus/" ;;
   esac

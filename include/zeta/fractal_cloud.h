@@ -51,6 +51,11 @@ struct FractalCloudSettings {
     std::uint64_t seed = 1;
     /// World units per voxel (a uniform linear transform, index (0,0,0) at world (0,0,0)). > 0.
     double voxelSize = 1.0;
+    /// The velocity written beside the density (a vec3 grid "vel", world units per second,
+    /// for motion blur): a uniform drift plus a turn of @a swirl radians per second about the
+    /// world y axis through the centre. Both 0: no velocity grid.
+    openvdb::Vec3d drift{0.0};
+    double swirl = 0.0;
 };
 
 /// Largest radius accepted, in voxels: a bounding box of 32768 voxels a side, far beyond what
@@ -67,6 +72,15 @@ std::string describe(const FractalCloudSettings& s);
 /// @brief The value the generated grid holds at index coordinate @a ijk: 0 outside the cloud.
 /// @details The generator stores exactly this (as float); slow per call, meant for tests.
 float fractalCloudValue(const FractalCloudSettings& s, const openvdb::Coord& ijk);
+
+/// Voxels past the density's leaves that the turning velocity covers: motion blur reads the
+/// velocity where the moved density arrives, and a shutter turns it by less than this.
+constexpr int kCloudVelocityApron = 32;
+
+/// @brief The velocity of @a s beside @a density: background the drift, and with a swirl,
+/// drift + swirl * (z, 0, -x) (world) on every voxel within kCloudVelocityApron of its leaves.
+/// Null if both are 0.
+openvdb::Vec3SGrid::Ptr makeFractalCloudVelocity(const FractalCloudSettings& s, const openvdb::FloatGrid& density);
 
 /// @brief A FloatGrid named "density" (class GRID_FOG_VOLUME, background 0) holding the cloud:
 /// only voxels with value > 0 are active, constant leaves are pruned to tiles. Parallel (TBB),

@@ -20,6 +20,8 @@ constexpr std::int64_t kMaxRaySamples = std::int64_t(1) << 24;
 constexpr int kMaxTableSize = 1 << 24;
 /// Most samples of a deep pixel (--deep-samples): each takes 24 bytes and more per layer.
 constexpr int kMaxDeepSamples = 4096;
+/// Most rays a pixel takes for motion blur (--motion-samples).
+constexpr int kMaxMotionSamples = 4096;
 /// Most worker threads a render asks TBB for.
 constexpr int kMaxThreads = 4096;
 /// Lights a scene may hold: every primary sample loops over all of them.

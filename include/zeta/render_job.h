@@ -34,6 +34,7 @@ struct VolumeGrids {
     openvdb::GridBase::Ptr emission;     ///< scalar grid: emission, as VolumeBinding::emission
     openvdb::GridBase::Ptr temperature;  ///< scalar grid: through the medium's blackbody mapping
     openvdb::GridBase::Ptr color;        ///< vec3 grid: the medium's colour, as VolumeBinding::color
+    openvdb::GridBase::Ptr velocity;     ///< vec3 grid: world units per second, for motion blur
 };
 
 /// @brief How a zeta-model job treats the error of its step (the CLI's --reference,

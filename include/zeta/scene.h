@@ -30,6 +30,9 @@ struct VolumeBinding {
     /// vec3 grid: the medium's colour (Houdini's Cd), multiplying the scattering albedo, the
     /// ambient term and the emission where it is read (trilinearly).
     std::optional<std::string> color;
+    /// The velocity for motion blur: a vec3 grid, or the stem NAME of float grids NAME.x NAME.y
+    /// NAME.z; unset: `vel` or `v` (either form). Read only when the settings ask for motion blur.
+    std::optional<std::string> velocity;
     /// World transform applied after the grids' own (OpenVDB's row-vector convention:
     /// world = index * gridTransform * transform). Unset: the grids' transforms as stored.
     std::optional<openvdb::Mat4d> transform;

@@ -15,6 +15,17 @@
 
 namespace zeta {
 
+/// @brief Eulerian motion blur: each primary ray samples the medium at one time t of the shutter,
+/// where it was at p - v(p) t, v the velocity grid (world units per second, Houdini's convention).
+struct MotionBlur {
+    bool enabled = false;
+    double open = -0.25, close = 0.25;  ///< the shutter, in frames relative to the frame
+    double fps = 24.0;                  ///< frames per second: a shutter time t frames is t / fps seconds
+    /// Rays per pixel, their times stratified over the shutter (a hash of the seed and the
+    /// pixel places each within its stratum).
+    int samples = 16;
+};
+
 struct RenderSettings {
     int width = 640, height = 480;
     CameraSettings camera;
@@ -38,6 +49,8 @@ struct RenderSettings {
     /// front to back, each of about an equal share of the pixel's opacity.
     bool deep = false;
     int deepSamples = 32;
+    /// Motion blur from the velocity grid (VolumeBinding::velocity).
+    MotionBlur motion;
     /// Render only these pixels of the width x height image (a farm tile); the image holds
     /// them with its window set, and each is bit-identical to the whole render's.
     std::optional<PixelRect> crop;

@@ -46,6 +46,7 @@ struct WrittenGrid {
     std::string indexBox;               ///< "[x,y,z] -> [x,y,z] (WxHxD)", or "empty"
     double memoryMiB = 0.0;             ///< in memory
     double seconds = 0.0;               ///< to make it (writeFractalCloud(): to generate)
+    std::string velocity;               ///< writeFractalCloud(): the velocity grid written beside, if any
     std::vector<std::string> warnings;  ///< sanitized voxels; an empty grid
 };
 

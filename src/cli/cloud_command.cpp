@@ -20,7 +20,7 @@ namespace {
 /// Option values as typed (empty: not given); parsed strictly after CLI11 has split the command line.
 struct CloudArgs {
     std::string out;
-    std::string radius, falloff, octaves, frequency, threshold, softness, density, seed, voxelSize;
+    std::string radius, falloff, octaves, frequency, threshold, softness, density, seed, voxelSize, drift, swirl;
 };
 
 FractalCloudSettings
@@ -38,6 +38,8 @@ toSettings(const CloudArgs& a)
     if (!a.density.empty()) s.density = parseNumber("--density", a.density);
     if (!a.seed.empty()) s.seed = parseUint64("--seed", a.seed);
     if (!a.voxelSize.empty()) s.voxelSize = parseNumber("--voxel-size", a.voxelSize);
+    if (!a.drift.empty()) s.drift = parseVec3("--drift", a.drift);
+    if (!a.swirl.empty()) s.swirl = parseNumber("--swirl", a.swirl);
     validate(s);
     return s;
 }
@@ -52,6 +54,7 @@ run(const CloudArgs& a)
     std::cout << "zeta: wrote " << a.out << " (grid '" << w.name << "', " << w.activeVoxels
               << " active voxels, index bbox " << w.indexBox << ", " << std::fixed << std::setprecision(1)
               << w.memoryMiB << " MiB in memory, " << w.seconds << " s to generate, " << total << " s in all)\n";
+    if (!w.velocity.empty()) std::cout << "zeta: and its velocity, grid " << w.velocity << "\n";
 }
 
 } // namespace
@@ -80,6 +83,13 @@ addCloudCommand(CLI::App& app)
     cmd->add_option("--density", args->density, "Peak density (default " + formatNumber(d.density) + ")");
     cmd->add_option("--seed", args->seed, "Seed of the noise (default " + formatNumber(d.seed) + ")");
     cmd->add_option("--voxel-size", args->voxelSize, "World units per voxel (default " + formatNumber(d.voxelSize) + ")");
+    cmd->add_option("--drift", args->drift,
+                    "Also write a velocity grid 'vel' (for --motion-blur): this uniform drift, world units per second")
+        ->type_name("X,Y,Z");
+    cmd->add_option("--swirl", args->swirl,
+                    "Also write a velocity grid 'vel': a turn about the y axis through the centre, radians per second "
+                    "(with --drift, their sum)")
+        ->type_name("RAD/S");
     return [args] { run(*args); };
 }
 

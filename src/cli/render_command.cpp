@@ -134,7 +134,9 @@ checkModelOptions(const RenderArgs& a)
         {"--tolerance", !a.tolerance.empty()}, {"--sampler", !sc.sampler.empty()},    {"--extinction", !sc.extinction.empty()},
         {"--emission", !sc.emission.empty()}, {"--background", !sc.background.empty()},
         {"--min-transmittance", !sc.minTransmittance.empty()}, {"--eye", !sc.eye.empty()}, {"--ortho", !sc.ortho.empty()},
-        {"--clip", !sc.clip.empty()},        {"--deep", !a.out.deep.empty()},     {"--deep-samples", !a.out.deepSamples.empty()}};
+        {"--clip", !sc.clip.empty()},        {"--motion-blur", sc.motionBlur},        {"--shutter", !sc.shutter.empty()},
+        {"--fps", !sc.fps.empty()},          {"--velocity", !sc.velocity.empty()},
+        {"--motion-samples", !sc.motionSamples.empty()},        {"--deep", !a.out.deep.empty()},     {"--deep-samples", !a.out.deepSamples.empty()}};
     auto refuse = [](std::span<const std::pair<const char*, bool>> options, const char* why) {
         for (const auto& [name, given] : options) {
             if (given) throw InputError(std::string(name) + why);

@@ -3,6 +3,7 @@
 #include "cli/option_parsing.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
+#include "zeta/limits.h"
 #include "zeta/scene_file.h"
 #include "zeta/vdb_render.h"
 
@@ -74,6 +75,26 @@ addSceneOptions(CLI::App* cmd, SceneArgs& args, const RenderSettings& d, bool vd
     cmd->add_option("--res", args.res, "Image size WxH (default " + res + vdb(vdbRes) + ")")
         ->type_name("WxH")->group(camera);
     cmd->add_option("--threads", args.threads, "Threads (default 0: all cores)")->type_name("INT")->group(camera);
+
+    const std::string motion = "Motion blur (zeta model)";
+    const MotionBlur m;
+    cmd->add_flag("--motion-blur", args.motionBlur,
+                  "Blur the medium by its velocity grid over the shutter: each ray at its own time t samples the "
+                  "grids at p - v(p) t")
+        ->group(motion);
+    cmd->add_option("--shutter", args.shutter,
+                    "Shutter OPEN,CLOSE in frames relative to the frame (default " + formatNumber(m.open) + "," +
+                        formatNumber(m.close) + ")")
+        ->type_name("OPEN,CLOSE")->group(motion);
+    cmd->add_option("--fps", args.fps, "Frames per second of the shutter's frames (default " + formatNumber(m.fps) + ")")
+        ->type_name("F")->group(motion);
+    cmd->add_option("--velocity", args.velocity,
+                    "Velocity grid, world units per second: a vec3 grid, or NAME of float grids NAME.x NAME.y NAME.z "
+                    "(default vel or v)")
+        ->type_name("NAME")->group(motion);
+    cmd->add_option("--motion-samples", args.motionSamples,
+                    "Rays a pixel, their times stratified over the shutter (default " + std::to_string(m.samples) + ")")
+        ->type_name("N")->group(motion);
 }
 
 Scene
@@ -114,6 +135,20 @@ sceneFromArgs(const SceneArgs& a, const RenderSettings& defaults)
         s.camera.clipNear = v[0];
         s.camera.clipFar = v[1];
     }
+    if (a.motionBlur) s.motion.enabled = true;
+    const bool motionOption = !a.shutter.empty() || !a.fps.empty() || !a.velocity.empty() || !a.motionSamples.empty();
+    if (motionOption && !s.motion.enabled) {
+        throw InputError("--shutter, --fps, --velocity and --motion-samples shape motion blur: give --motion-blur");
+    }
+    if (!a.shutter.empty()) {
+        const std::vector<double> v = parseNumberList("--shutter", a.shutter);
+        if (v.size() != 2) throw InputError("--shutter " + a.shutter + ": must be two numbers OPEN,CLOSE (frames)");
+        s.motion.open = v[0];
+        s.motion.close = v[1];
+    }
+    if (!a.fps.empty()) s.motion.fps = parseNumber("--fps", a.fps);
+    if (!a.velocity.empty()) scene.volume.velocity = a.velocity;
+    if (!a.motionSamples.empty()) s.motion.samples = parseInt("--motion-samples", a.motionSamples, 1, kMaxMotionSamples);
     if (!a.res.empty()) std::tie(s.width, s.height) = parseResolution("--res", a.res);
     if (!a.threads.empty()) s.threads = parseInt("--threads", a.threads, std::numeric_limits<int>::min(), kAnyInt);
     return scene;

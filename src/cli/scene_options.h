@@ -19,7 +19,8 @@ struct SceneArgs {
     std::string input, grid, sampler;
     std::string extinction, emission, background, minTransmittance;
     std::string eye, lookat, up, fov, ortho, clip, res, threads;
-    bool sanitize = false, fromLevelSet = false;
+    std::string velocity, shutter, fps, motionSamples;
+    bool sanitize = false, fromLevelSet = false, motionBlur = false;
 };
 
 /// True if @a path names a scene file (.json, any case).

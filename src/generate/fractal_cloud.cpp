@@ -375,6 +375,10 @@ validate(const FractalCloudSettings& s)
     if (!(s.softness > 0.0 && s.softness <= 2.0)) fail("--softness " + str(s.softness) + ": must be in (0, 2]");
     if (!(s.density > 0.0 && std::isfinite(s.density))) fail("--density " + str(s.density) + ": must be > 0");
     if (!(s.voxelSize > 0.0 && std::isfinite(s.voxelSize))) fail("--voxel-size " + str(s.voxelSize) + ": must be > 0");
+    if (!(std::isfinite(s.drift[0]) && std::isfinite(s.drift[1]) && std::isfinite(s.drift[2]))) {
+        fail("--drift " + str(s.drift) + ": must be finite");
+    }
+    if (!std::isfinite(s.swirl)) fail("--swirl " + str(s.swirl) + ": must be finite");
 }
 
 std::string

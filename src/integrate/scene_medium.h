@@ -9,6 +9,7 @@
 /// lights has no light code in its kernel, casts no shadow ray, and so on.
 
 #include "core/hot_inline.h"
+#include "integrate/motion.h"
 #include "integrate/phase.h"
 #include "integrate/ray_march.h"
 #include "integrate/value_table.h"
@@ -72,6 +73,8 @@ struct IndexLight {
 struct NoLights {
     static constexpr bool kEnabled = false;
     void beginRay(const openvdb::Vec3d& /*worldDir*/) {}
+    void setMotion(const Motion& /*motion*/) {}
+    void setTime(double /*seconds*/) {}
     openvdb::Vec3d operator()(const openvdb::Vec3d& /*p*/, const openvdb::Vec3d& /*tint*/)
     {
         return openvdb::Vec3d(0.0);
@@ -115,6 +118,10 @@ public:
             if (light.directional) mPhased[l] = light.radiance * henyeyGreenstein(mG, light.toLightWorld.dot(worldDir));
         }
     }
+
+    /// Shadow rays see the medium move as the camera ray does: at its time.
+    void setMotion(const Motion& motion) { mMarcher.setMotion(motion); }
+    void setTime(double seconds) { mMarcher.setTime(seconds); }
 
     /// Lscatter at index point p (per unit extinction), the albedo scaled by @a tint.
     openvdb::Vec3d operator()(const openvdb::Vec3d& p, const openvdb::Vec3d& tint)
@@ -222,22 +229,36 @@ public:
     }
 
     void beginRay(const openvdb::Vec3d& worldDir) { mLights.beginRay(worldDir); }
+    /// Moving media: the velocity, and the time of each ray (seconds from the frame).
+    void setMotion(const Motion& motion)
+    {
+        mMotion = motion;
+        mLights.setMotion(motion);
+    }
+    void setTime(double seconds)
+    {
+        mMotion.setTime(seconds);
+        mLights.setTime(seconds);
+    }
 
+    /// The medium at index point @a p: its grids read where it was at the frame (motion.h),
+    /// its shadow rays cast from @a p.
     ZETA_HOT_INLINE MediumSample<Spectrum> operator()(const openvdb::Vec3d& p)
     {
-        const double density = mDensity(p);
+        const openvdb::Vec3d q = mMotion.source(p);
+        const double density = mDensity(q);
         MediumSample<Spectrum> m;
         m.sigmaT = mExtinction(density);
         // The medium's colour scales its albedo (light and ambient scattered) and its emission.
         openvdb::Vec3d tint(1.0);
-        if constexpr (TintT::kEnabled) tint = mTint(p);
+        if constexpr (TintT::kEnabled) tint = mTint(q);
         if constexpr (Constant) {
             m.Lsource = mConstant.source;
             m.Lscatter = mConstant.ambient;
             if constexpr (TintT::kEnabled) m.Lscatter *= tint;
         }
         if constexpr (EmissionT::kEnabled) {
-            m.j = mEmission(p, density);
+            m.j = mEmission(q, density);
             if constexpr (TintT::kEnabled) m.j *= tint;
         }
         if constexpr (LightsT::kEnabled) {
@@ -280,6 +301,7 @@ private:
     double mBackgroundDensity;
     openvdb::Vec3d mBackgroundEmission;
     TintT mTint;
+    Motion mMotion;
 };
 
 } // namespace zeta

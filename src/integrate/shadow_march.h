@@ -4,6 +4,7 @@
 
 #include "core/hot_inline.h"
 #include "core/ray_box.h"
+#include "integrate/motion.h"
 #include "integrate/ray_march.h"
 
 #include <openvdb/openvdb.h>
@@ -51,7 +52,7 @@ public:
                 return false;
             },
             [&](std::int64_t k0, std::int64_t k1) {
-                for (std::int64_t k = k0; k < k1; ++k) D += mDensity(ray.at(ray.sampleTime(k)));
+                for (std::int64_t k = k0; k < k1; ++k) D += mDensity(mMotion.source(ray.at(ray.sampleTime(k))));
                 samples += std::uint64_t(k1 - k0);
                 return (D + gaps * mBackground) * mDt > mStopDepth;
             });
@@ -59,14 +60,18 @@ public:
         const double tailLength = end.tailLength;
         double tail = mBackground;
         if (tailLength > 0.0 && end.tailInSpan) {
-            tail = mDensity(ray.at(end.tTail));
+            tail = mDensity(mMotion.source(ray.at(end.tTail)));
             ++samples;
         }
         return (D + gaps * mBackground) * mDt + tail * tailLength;
     }
 
-    /// The density at index point @a p, as this march samples it.
+    /// The density at index point @a p, as this march samples it (at the frame: the shadow
+    /// caches and maps, which use it, hold a static medium).
     ZETA_HOT_INLINE double density(const openvdb::Vec3d& p) { return mDensity(p); }
+    /// A moving medium's velocity, and the time of the camera ray a shadow ray serves.
+    void setMotion(const Motion& motion) { mMotion = motion; }
+    void setTime(double seconds) { mMotion.setTime(seconds); }
     /// Where in each shadow step its sample sits: the midpoint.
     static constexpr double kShadowOffset = 0.5;
 
@@ -75,6 +80,7 @@ private:
     WalkerT mWalker;
     openvdb::BBoxd mBox;
     double mDt, mBackground, mStopDepth;
+    Motion mMotion;
 };
 
 /// @brief A span source that yields each ray whole: the dense path's walker.

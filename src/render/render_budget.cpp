@@ -64,6 +64,7 @@ estimateBudget(const VolumeScene& scene, const RenderSettings& s, std::size_t la
         const openvdb::Vec3d d = voxels.dim().asVec3d();
         const double diagonal = d.length();  // voxels
         b.samples = double(b.pixels) * std::ceil(diagonal / s.stepVoxels);
+        if (s.motion.enabled) b.samples *= double(s.motion.samples);
         if (s.deep) {
             // A deep pixel holds at most its samples, and at most a sample a step (and its last, shorter one).
             const double perPixel = std::min(double(s.deepSamples), std::ceil(diagonal / s.stepVoxels) + 1.0);

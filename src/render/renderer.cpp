@@ -7,7 +7,9 @@
 #include "render/kernels.h"
 #include "render/render_budget.h"
 #include "render/shadow_cache.h"
+#include "render/settings_fit.h"
 #include "render/shadow_map.h"
+#include "render/velocity_field.h"
 #include "scene/blackbody.h"
 #include "simd/simd_level.h"
 #include "vdb/dense_grid.h"
@@ -42,15 +44,6 @@ safeRatio(const openvdb::Vec3d& a, const openvdb::Vec3d& b)
     return r;
 }
 
-bool
-wants(const RenderSettings& s, const char* aov)
-{
-    for (const auto& a : s.aovs) {
-        if (a == aov) return true;
-    }
-    return false;
-}
-
 /// Adds the EXR layers the settings ask for, zeroed, to @a image.
 void
 addAovLayers(Image& image, const RenderSettings& s, std::size_t lights)
@@ -60,19 +53,19 @@ addAovLayers(Image& image, const RenderSettings& s, std::size_t lights)
     auto addRgb = [&](const std::string& layer) {
         for (const char* ch : {"R", "G", "B"}) add(layer + "." + ch);
     };
-    if (wants(s, "transmittance")) addRgb("transmittance");
-    if (wants(s, "emission")) addRgb("emission");
-    if (wants(s, "scatter")) {
+    if (asksFor(s, "transmittance")) addRgb("transmittance");
+    if (asksFor(s, "emission")) addRgb("emission");
+    if (asksFor(s, "scatter")) {
         addRgb("scatter");
         if (lights > 1) {
             for (std::size_t l = 0; l < lights; ++l) addRgb("scatter_light" + std::to_string(l));
         }
     }
-    if (wants(s, "depth")) {
+    if (asksFor(s, "depth")) {
         add("depth.Z");
         add("depth_mean.Z");
     }
-    if (wants(s, "samples")) add("samples.Y");
+    if (asksFor(s, "samples")) add("samples.Y");
 }
 
 /// The scene-dependent tables, owned for the length of the render.
@@ -104,30 +97,6 @@ emissionTable(const VolumeScene& scene)
         const double kelvin = v * bb.temperatureScale + bb.temperatureOffset;
         return (bb.normalize ? blackbodyColor(kelvin) : blackbodyRgb(kelvin)) * bb.intensity;
     });
-}
-
-/// The quadrature rules other than riemann integrate the grey constant-source model only.
-void
-checkRuleFits(const RenderSettings& s, const EffectSet& e)
-{
-    if (s.quadrature == Quadrature::Riemann) return;
-    const bool greyConstantSource = !e.chromatic && !e.emission && !e.transfer && !e.lights;
-    if (!greyConstantSource || !s.aovs.empty() || s.deep) {
-        throw InputError(std::string("--quadrature ") + std::string(nameOf(s.quadrature)) +
-                         ": this rule is kept for the accuracy study's grey constant-source model; a scene with "
-                         "lights, emission grids, a transfer function, RGB extinction, AOVs or a deep image renders "
-                         "with riemann");
-    }
-}
-
-/// A deep sample holds one opacity: RGB extinction would need one per channel.
-void
-checkDeepFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene)
-{
-    if (!s.deep || !e.chromatic) return;
-    const Medium& m = scene.medium;
-    throw InputError("--deep: the extinction differs between R, G and B (" + str(m.sigmaA + m.sigmaS) +
-                     "), and a deep sample holds one opacity; give the medium a grey extinction");
 }
 
 } // namespace
@@ -164,6 +133,22 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     c.seed = s.seed;
     c.map = transform.baseMap().get();
     c.box = valueVoxels.empty() ? openvdb::BBoxd() : supportBox(valueVoxels, s.sampler);
+    // A moving medium reaches past its voxels by as far as it moves in the shutter.
+    const double reach = motionReach(scene, s);
+    if (reach > 0.0 && !c.box.empty()) c.box.expand(std::ceil(reach));
+    if (reach > 0.0) {
+        c.velocity = scene.velocity.get();
+        for (int a = 0; a < 3; ++a) {
+            openvdb::Vec3d e(0.0);
+            e[a] = 1.0;
+            const openvdb::Vec3d column = transform.baseMap()->applyInverseJacobian(e);
+            for (int r = 0; r < 3; ++r) c.velocityToIndex(r, a) = column[r];
+        }
+        c.shutterOpen = s.motion.open;
+        c.shutterClose = s.motion.close;
+        c.fps = s.motion.fps;
+        c.motionSamples = s.motion.samples;
+    }
     c.sampler = s.sampler;
     c.simd = resolveSimd(s.simd);
     c.sumBrickRun = sumBrickRunFor(c.simd);
@@ -172,7 +157,7 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     c.minTransmittance = s.minTransmittance;
     c.image = &result.image;
     c.control = &control;
-    c.aovPerLight = wants(s, "scatter") && effects.lights && scene.lights.size() > 1;
+    c.aovPerLight = asksFor(s, "scatter") && effects.lights && scene.lights.size() > 1;
 }
 
 /// @brief The image with its AOV layers, zeroed.
@@ -190,7 +175,7 @@ imageOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     result.deep->layers = deepLayerNames(s, lights);
     c.deep = &*result.deep;
     c.deepSamples = s.deepSamples;
-    c.deepLayers = RayAovs::DeepLayers{wants(s, "emission"), wants(s, "scatter"), wants(s, "scatter") && lights > 1};
+    c.deepLayers = RayAovs::DeepLayers{asksFor(s, "emission"), asksFor(s, "scatter"), asksFor(s, "scatter") && lights > 1};
 }
 
 /// The medium's terms: extinction per value, albedo, constants, and the tables of the
@@ -277,7 +262,9 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
     const bool cached = effects.lights && s.shadows == ShadowMode::Cache;
     const bool mapped = effects.lights && s.shadows == ShadowMode::Map;
     control.check();
-    if (!s.dense || cached || mapped) r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler);
+    if (!s.dense || cached || mapped) {
+        r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler, c.velocity ? motionReach(scene, s) : 0.0);
+    }
     control.check();
     if (s.dense) {
         // The voxels the samplers can read inside the support box, plus their stencil reach.
@@ -349,8 +336,9 @@ sideMemoryOf(RenderStats& stats, const FrameResources& r)
 RenderStats
 runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
 {
-    // A deep image takes the kernels with AOVs: they record each ray's steps.
-    const bool aovs = !s.aovs.empty() || s.deep;
+    // A deep image and a moving medium take the kernels with AOVs: they record each ray's
+    // steps, and give each ray its time.
+    const bool aovs = !s.aovs.empty() || s.deep || c.velocity;
     if (effects.transfer) return runTransferFunction(c, aovs);
     if (effects.lights) return runSingleScattering(c, effects);
     return runEmissionAbsorption(c, effects, s.quadrature, aovs);
@@ -381,6 +369,11 @@ metadataOf(const VolumeScene& scene, const RenderSettings& s, const KernelContex
         md.emplace_back("zeta:clip", str(s.camera.clipNear) + "," + str(s.camera.clipFar) + " along the view axis");
     }
     if (s.deep) md.emplace_back("zeta:deepSamples", str(s.deepSamples));
+    if (c.velocity) {
+        md.emplace_back("zeta:motionBlur", "shutter " + str(s.motion.open) + "," + str(s.motion.close) + " frames at " +
+                                               str(s.motion.fps) + " fps, " + str(s.motion.samples) +
+                                               " rays a pixel, velocity '" + scene.velocity->getName() + "'");
+    }
     if (effects.lights) {
         md.emplace_back("zeta:shadows", std::string(nameOf(s.shadows)) + ", step " + str(s.shadowStepVoxels) + " voxels");
     }
@@ -396,6 +389,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     const EffectSet effects = scene.effects();
     checkRuleFits(s, effects);
     checkDeepFits(s, effects, scene);
+    checkMotionFits(s);
     // Refuse what would need more memory or time than sensible before allocating any of it.
     Image probe;  // 0 pixels: counts the AOV channels only
     addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);

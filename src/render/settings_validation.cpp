@@ -46,6 +46,14 @@ validate(const RenderSettings& s)
     if (s.deepSamples < 1 || s.deepSamples > kMaxDeepSamples) {
         fail("--deep-samples " + str(s.deepSamples) + ": must be 1 to " + str(kMaxDeepSamples));
     }
+    const MotionBlur& m = s.motion;
+    if (!(std::isfinite(m.open) && std::isfinite(m.close) && m.open <= m.close)) {
+        fail("--shutter " + str(m.open) + "," + str(m.close) + ": must be OPEN,CLOSE with OPEN <= CLOSE (frames)");
+    }
+    if (!(m.fps > 0.0 && std::isfinite(m.fps))) fail("--fps " + str(m.fps) + ": must be > 0");
+    if (m.samples < 1 || m.samples > kMaxMotionSamples) {
+        fail("--motion-samples " + str(m.samples) + ": must be 1 to " + str(kMaxMotionSamples));
+    }
     for (const auto& a : s.aovs) {
         if (!isAovName(a)) fail("--aov " + a + ": unknown layer (known: " + joinNames(aovNames(), ", ") + ")");
     }

@@ -2,6 +2,7 @@
 
 #include "core/format.h"
 #include "core/vector_checks.h"
+#include "render/velocity_field.h"
 #include "vdb/grid_catalog.h"
 #include "zeta/error.h"
 
@@ -109,6 +110,7 @@ VolumeScene::load(const Scene& scene)
         vs.fieldRole = b.emission ? FieldRole::Emission : FieldRole::Temperature;
     }
     if (b.color) vs.color = loadColorGrid(b.file, *b.color, vs.density);
+    if (scene.settings.motion.enabled) vs.velocity = loadVelocityGrid(b.file, b.velocity.value_or(""), vs.density);
     vs.finish(scene);
     return vs;
 }
@@ -133,6 +135,10 @@ VolumeScene::fromGrids(const Scene& scene, const VolumeGrids& grids)
     if (grids.color) {
         vs.color = colorGridOf(grids.color, memoryLabel(grids.color, "colour"), grids.color->valueType(), vs.density);
     }
+    if (scene.settings.motion.enabled) {
+        if (!grids.velocity) throw InputError("in-memory grids: motion blur needs a velocity grid (VolumeGrids::velocity)");
+        vs.velocity = velocityGridOf(grids.velocity, memoryLabel(grids.velocity, "velocity"), vs.density);
+    }
     vs.finish(scene);
     return vs;
 }
@@ -153,6 +159,17 @@ VolumeScene::finish(const Scene& scene)
             auto transform = color->transform().copy();
             transform->postMult(*b.transform);
             color->setTransform(transform);
+        }
+        if (velocity) {
+            // World vectors turn and scale with the world: v' = v M (OpenVDB's row vectors).
+            auto transform = velocity->transform().copy();
+            transform->postMult(*b.transform);
+            velocity->setTransform(transform);
+            // Every value first (inactive ones too), then the root's background.
+            auto turn = [&](const openvdb::Vec3s& v) { return openvdb::Vec3s(b.transform->transform3x3(openvdb::Vec3d(v))); };
+            const openvdb::Vec3s background = turn(velocity->background());
+            for (auto v = velocity->beginValueAll(); v; ++v) v.setValue(turn(*v));
+            velocity->tree().root().setBackground(background, /*updateChildNodes=*/false);
         }
     }
     medium = scene.medium;

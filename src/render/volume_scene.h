@@ -41,6 +41,8 @@ struct VolumeScene {
     /// sample then gives both terms, and the grid is read and indexed once.
     bool fieldIsDensity = false;
     openvdb::Vec3SGrid::Ptr color;  ///< the colour grid (same index space), or null
+    /// The velocity grid (same index space, world units per second), when motion blur is asked for.
+    openvdb::Vec3SGrid::Ptr velocity;
     Medium medium;
     std::optional<TransferFunction> transferFunction;
     std::vector<Light> lights;

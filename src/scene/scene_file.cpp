@@ -39,13 +39,15 @@ resolve(const fs::path& baseDir, const std::string& text)
 VolumeBinding
 parseVolume(const Node& n, const fs::path& baseDir)
 {
-    n.requireObject({"file", "density", "emission", "temperature", "color", "transform", "from_level_set", "sanitize"});
+    n.requireObject({"file", "density", "emission", "temperature", "color", "velocity", "transform", "from_level_set",
+                     "sanitize"});
     VolumeBinding v;
     v.file = resolve(baseDir, readString(n.require("file")));
     if (const auto f = n.get("density")) v.density = readString(*f);
     if (const auto f = n.get("emission")) v.emission = readString(*f);
     if (const auto f = n.get("temperature")) v.temperature = readString(*f);
     if (const auto f = n.get("color")) v.color = readString(*f);
+    if (const auto f = n.get("velocity")) v.velocity = readString(*f);
     if (const auto f = n.get("transform")) v.transform = readTransform(*f);
     if (const auto f = n.get("from_level_set")) v.fromLevelSet = readBool(*f);
     if (const auto f = n.get("sanitize")) v.sanitize = readBool(*f);
@@ -198,7 +200,8 @@ void
 parseRender(const Node& n, RenderSettings& s)
 {
     n.requireObject({"resolution", "sampler", "quadrature", "zeta", "simd", "table_size", "step", "offset", "jitter", "seed",
-                     "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads", "deep_samples"});
+                     "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads", "deep_samples", "motion_blur", "shutter", "fps",
+                     "motion_samples"});
     if (const auto f = n.get("resolution")) {
         f->requireArray("2 integers [width, height]", 2);
         s.width = int(readInteger(f->item(0), 1, kMaxImageSide));
@@ -222,6 +225,15 @@ parseRender(const Node& n, RenderSettings& s)
     if (const auto f = n.get("dense")) s.dense = readBool(*f);
     if (const auto f = n.get("threads")) s.threads = int(readInteger(*f, 0, kMaxThreads));
     if (const auto f = n.get("deep_samples")) s.deepSamples = int(readInteger(*f, 1, kMaxDeepSamples));
+    if (const auto f = n.get("motion_blur")) s.motion.enabled = readBool(*f);
+    if (const auto f = n.get("shutter")) {
+        f->requireArray("2 numbers [open, close], frames relative to the frame", 2);
+        s.motion.open = readNumber(f->item(0), kAnyNumber);
+        s.motion.close = readNumber(f->item(1), kAnyNumber);
+        if (!(s.motion.close >= s.motion.open)) f->item(1).fail("the shutter closes before it opens");
+    }
+    if (const auto f = n.get("fps")) s.motion.fps = readNumber(*f, kPositive);
+    if (const auto f = n.get("motion_samples")) s.motion.samples = int(readInteger(*f, 1, kMaxMotionSamples));
     if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
         n.failMember("quadrature",
                      "\"exact\" integrates piecewise-constant voxels: it needs render.sampler \"nearest\"");

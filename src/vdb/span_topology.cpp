@@ -8,6 +8,7 @@
 #include <tbb/blocked_range.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -269,6 +270,23 @@ addBlockApron(openvdb::MaskTree& mask)
     }
 }
 
+/// @brief Every leaf block and tile of @a mask grown by @a voxels in each direction, filled as
+/// whole blocks: the reach of a moving medium's samples.
+void
+growBy(openvdb::MaskTree& mask, int voxels)
+{
+    std::vector<openvdb::CoordBBox> boxes;
+    for (auto leaf = mask.cbeginLeaf(); leaf; ++leaf) boxes.push_back(leaf->getNodeBoundingBox());
+    for (const MaskTile& tile : tilesOf(mask)) boxes.push_back(tile.box);
+    constexpr int kBlock = int(openvdb::MaskTree::LeafNodeType::DIM);
+    for (openvdb::CoordBBox box : boxes) {
+        box.expand(voxels);
+        // Out to whole blocks: the walk resolves spans to leaves.
+        const openvdb::Coord lo = box.min() & ~(kBlock - 1), hi = (box.max() & ~(kBlock - 1)).offsetBy(kBlock - 1);
+        mask.fill(openvdb::CoordBBox(lo, hi), true, true);
+    }
+}
+
 /// The mask for @a sampler: the value mask with, for trilinear, the apron of its voxels
 /// (as leaf blocks if @a blocks, else as voxels) and of its tiles.
 std::shared_ptr<openvdb::MaskTree>
@@ -295,11 +313,12 @@ SpanTopology::SpanTopology(const openvdb::FloatGrid& density, SamplerKind sample
 {
 }
 
-SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler)
+SpanTopology::SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler, double reach)
     : mSampler(sampler), mGrids(grids)
 {
     static_assert(filterRadius(SamplerKind::Trilinear) == 1, "the block apron reaches one voxel past a leaf");
     auto mask = spanMask(grids, sampler, /*blocks=*/true);
+    if (reach > 0.0) growBy(*mask, int(std::ceil(reach)));
     mMask = openvdb::MaskGrid::create(mask);
     // Why a unit transform: the walk runs on index rays, and VolumeRayIntersector refuses
     // non-uniform voxels only because of world rays, which zeta never gives it.

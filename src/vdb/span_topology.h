@@ -32,7 +32,10 @@ public:
     SpanTopology(const openvdb::FloatGrid& density, SamplerKind sampler);
     /// @brief The union of several grids' masks, which share one index space (a density grid
     /// and the emission or temperature grid bound beside it).
-    SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler);
+    /// @param reach voxels by which a moving medium's samples may read away from where they
+    ///        are (motion blur: the largest displacement over the shutter): the mask grows by as
+    ///        many, in whole leaf blocks and tiles
+    SpanTopology(const std::vector<const openvdb::FloatGrid*>& grids, SamplerKind sampler, double reach = 0.0);
 
     SamplerKind sampler() const { return mSampler; }
     /// True if no voxel carries a value: every ray sees only background.

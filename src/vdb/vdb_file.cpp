@@ -89,12 +89,15 @@ checkVdbOutput(const std::string& path)
 
 /// Writes @a grid alone to @a path, atomically, and describes what was written.
 WrittenGrid
-writeGrid(const openvdb::FloatGrid::ConstPtr& ptr, const std::string& path)
+writeGrid(const openvdb::FloatGrid::ConstPtr& ptr, const std::string& path,
+          const openvdb::GridBase::ConstPtr& beside = nullptr)
 {
     const openvdb::FloatGrid& grid = *ptr;
     writeAtomically(path, [&](const std::string& tmp) {
         openvdb::io::File file(tmp);
-        file.write(openvdb::GridCPtrVec{ptr});
+        openvdb::GridCPtrVec grids{ptr};
+        if (beside) grids.push_back(beside);
+        file.write(grids);
         file.close();
     });
     WrittenGrid w;
@@ -172,7 +175,10 @@ writeFractalCloud(const FractalCloudSettings& s, const std::string& path)
     const double generated = secondsSince(t0);
     // Full precision: the renderer's accuracy checks compare against these exact values.
     grid->setSaveFloatAsHalf(false);
-    WrittenGrid w = writeGrid(grid, path);
+    const openvdb::Vec3SGrid::Ptr velocity = makeFractalCloudVelocity(s, *grid);
+    if (velocity) velocity->setSaveFloatAsHalf(false);
+    WrittenGrid w = writeGrid(grid, path, velocity);
+    if (velocity) w.velocity = velocity->getName() + " (" + str(velocity->activeVoxelCount()) + " active voxels)";
     w.seconds = generated;
     return w;
 }

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 
 namespace zeta {
@@ -223,6 +224,31 @@ TEST(FractalCloud, HighestOctaveAtHalfACyclePerVoxelIsAccepted)
     s.octaves = 5;  // 1/32 * 2^4 = 0.5 cycles per voxel
     EXPECT_NO_THROW(validate(s));
     EXPECT_GT(makeFractalCloud(s)->activeVoxelCount(), 0u);
+}
+
+TEST(FractalCloud, ItsVelocityIsTheDriftPlusTheSwirlWhereTheMovedDensityCanArrive)
+{
+    FractalCloudSettings s = small();
+    const openvdb::FloatGrid::Ptr density = makeFractalCloud(s);
+    EXPECT_EQ(makeFractalCloudVelocity(s, *density), nullptr) << "no motion asked: no grid";
+    s.drift = openvdb::Vec3d(2.0, 0.0, -1.0);
+    const openvdb::Vec3SGrid::Ptr drift = makeFractalCloudVelocity(s, *density);
+    ASSERT_TRUE(drift);
+    EXPECT_EQ(drift->getName(), "vel");
+    EXPECT_EQ(drift->tree().getValue(openvdb::Coord(5, 1, 7)), openvdb::Vec3s(2.0f, 0.0f, -1.0f));
+    s.swirl = 0.25;
+    const openvdb::Vec3SGrid::Ptr turning = makeFractalCloudVelocity(s, *density);
+    // Every density voxel and the apron past its leaves carries drift + swirl (z, 0, -x).
+    auto acc = turning->getConstAccessor();
+    for (auto v = density->cbeginValueOn(); v; ++v) {
+        for (const openvdb::Coord c : {v.getCoord(), v.getCoord().offsetBy(kCloudVelocityApron, 0, 0)}) {
+            const openvdb::Vec3d want = s.drift + openvdb::Vec3d(c.z(), 0.0, -c.x()) * s.swirl;
+            ASSERT_TRUE(acc.isValueOn(c)) << c;
+            ASSERT_NEAR((openvdb::Vec3d(acc.getValue(c)) - want).length(), 0.0, 1e-5) << c;
+        }
+    }
+    s.swirl = std::numeric_limits<double>::infinity();
+    EXPECT_THROW(validate(s), InputError);
 }
 
 } // namespace fractal_cloud_test

@@ -176,6 +176,18 @@ TEST(SceneFile, DeepOutputsSamplesAndClipPlanes)
     EXPECT_EQ(s.outputs[1].aovs, std::vector<std::string>{"emission"});
 }
 
+TEST(SceneFile, MotionBlurKeys)
+{
+    const Scene s = parse(R"({"volume": {"file": "a.vdb", "velocity": "flow"},
+        "render": {"motion_blur": true, "shutter": [-0.5, 0], "fps": 30, "motion_samples": 7}})");
+    EXPECT_EQ(s.volume.velocity, std::optional<std::string>("flow"));
+    EXPECT_TRUE(s.settings.motion.enabled);
+    EXPECT_EQ(s.settings.motion.open, -0.5);
+    EXPECT_EQ(s.settings.motion.close, 0.0);
+    EXPECT_EQ(s.settings.motion.fps, 30.0);
+    EXPECT_EQ(s.settings.motion.samples, 7);
+}
+
 TEST(SceneFile, OrthographicCamera)
 {
     const Scene s = parse(withVolume(R"("camera": {"ortho": 12.5})"));
@@ -410,7 +422,7 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
         {R"({"volume": {"file": ""}})", R"(scene.json: volume.file: expected a non-empty string, got "")"},
         {R"({"volume": {"file": 3}})", "scene.json: volume.file: expected a non-empty string, got 3"},
         {R"({"volume": {"file": "a.vdb", "grid": "d"}})",
-         "scene.json: volume.grid: unknown key (known: file, density, emission, temperature, color, transform, "
+         "scene.json: volume.grid: unknown key (known: file, density, emission, temperature, color, velocity, transform, "
          "from_level_set, sanitize)"},
         {R"({"volume": {"file": "a.vdb", "from_level_set": 1}})",
          "scene.json: volume.from_level_set: expected true or false, got 1"},
@@ -509,6 +521,15 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
          "scene.json: render.min_transmittance: 1 is out of range [0, 1)"},
         {withVolume(R"("render": {"threads": 4097})"), "scene.json: render.threads: 4097 is out of range [0, 4096]"},
         {withVolume(R"("render": {"threads": -1})"), "scene.json: render.threads: -1 is out of range [0, 4096]"},
+        {withVolume(R"("render": {"motion_blur": 1})"), "scene.json: render.motion_blur: expected true or false, got 1"},
+        {withVolume(R"("render": {"shutter": [0.5, -0.5]})"),
+         "scene.json: render.shutter[1]: the shutter closes before it opens"},
+        {withVolume(R"("render": {"shutter": 0.5})"),
+         "scene.json: render.shutter: expected 2 numbers [open, close], frames relative to the frame, got 0.5"},
+        {withVolume(R"("render": {"fps": 0})"), "scene.json: render.fps: 0 is out of range (0, inf)"},
+        {withVolume(R"("render": {"motion_samples": 0})"),
+         "scene.json: render.motion_samples: 0 is out of range [1, 4096]"},
+        {R"({"volume": {"file": "a.vdb", "velocity": 3}})", "scene.json: volume.velocity: expected a non-empty string, got 3"},
         {withVolume(R"("render": {"deep_samples": 0})"),
          "scene.json: render.deep_samples: 0 is out of range [1, 4096]"},
         {withVolume(R"("render": {"deep_samples": 8.5})"),
