@@ -5,6 +5,7 @@ add_library(zeta_lib SHARED
   vdb/density_volume.cpp
   vdb/file_read_buffer.cpp
   vdb/grid_catalog.cpp
+  vdb/vec3_grid.cpp
   vdb/grid_handover.cpp
   vdb/sandboxed_read.cpp
   vdb/voxel_validation.cpp

@@ -2,6 +2,7 @@
 
 #include "core/format.h"
 #include "vdb/grid_catalog.h"
+#include "vdb/vec3_grid.h"
 #include "zeta/error.h"
 
 #include <algorithm>
@@ -14,29 +15,6 @@ namespace {
 
 /// The names a velocity is found by, in order: Houdini's and most simulators'.
 constexpr const char* kVelocityNames[] = {"vel", "v"};
-
-/// @a grid's values as float vec3s (a copy), or null if it holds no vec3s.
-openvdb::Vec3SGrid::Ptr
-asVec3s(const openvdb::GridBase::Ptr& grid)
-{
-    if (auto s = openvdb::gridPtrCast<openvdb::Vec3SGrid>(grid)) return s->deepCopy();
-    auto d = openvdb::gridPtrCast<openvdb::Vec3DGrid>(grid);
-    if (!d) return nullptr;
-    auto out = openvdb::Vec3SGrid::create(openvdb::Vec3s(d->background()));
-    out->setTree(std::make_shared<openvdb::Vec3STree>(d->tree(), openvdb::Vec3s(d->background()), openvdb::TopologyCopy()));
-    auto acc = out->getAccessor();
-    for (auto v = d->cbeginValueAll(); v; ++v) {
-        if (v.isVoxelValue()) {
-            acc.setValueOnly(v.getCoord(), openvdb::Vec3s(*v));
-        } else {
-            openvdb::CoordBBox tile;
-            v.getBoundingBox(tile);
-            out->tree().fill(tile, openvdb::Vec3s(*v), v.isValueOn());
-        }
-    }
-    out->setTransform(d->transform().copy());
-    return out;
-}
 
 /// Three scalar grids as one vec3 grid over the union of their topologies.
 openvdb::Vec3SGrid::Ptr
@@ -98,7 +76,7 @@ entryNamed(const GridCatalog& catalog, const std::string& name)
 openvdb::Vec3SGrid::Ptr
 velocityGridOf(const openvdb::GridBase::Ptr& grid, const std::string& label, const DensityVolume& density)
 {
-    openvdb::Vec3SGrid::Ptr v = asVec3s(grid);
+    openvdb::Vec3SGrid::Ptr v = floatVec3Copy(grid);
     if (!v) throw InputError(label + ": a velocity grid must hold vec3 values, this one holds " + grid->valueType());
     return checked(v, label, density);
 }

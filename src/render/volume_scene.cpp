@@ -4,6 +4,7 @@
 #include "core/vector_checks.h"
 #include "render/velocity_field.h"
 #include "vdb/grid_catalog.h"
+#include "vdb/vec3_grid.h"
 #include "zeta/error.h"
 
 #include <cmath>
@@ -25,28 +26,9 @@ openvdb::Vec3SGrid::Ptr
 colorGridOf(const openvdb::GridBase::Ptr& base, const std::string& label, const std::string& type,
             const DensityVolume& density)
 {
-    openvdb::Vec3SGrid::Ptr grid;
-    if (auto s = openvdb::gridPtrCast<openvdb::Vec3SGrid>(base)) {
-        grid = s->deepCopy();
-    } else if (auto d = openvdb::gridPtrCast<openvdb::Vec3DGrid>(base)) {
-        // Colours need no double precision: convert, as density grids are.
-        grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(d->background()));
-        grid->setTree(std::make_shared<openvdb::Vec3STree>(d->tree(), openvdb::Vec3s(d->background()),
-                                                           openvdb::TopologyCopy()));
-        auto out = grid->getAccessor();
-        for (auto v = d->cbeginValueAll(); v; ++v) {
-            if (v.isVoxelValue()) {
-                out.setValueOnly(v.getCoord(), openvdb::Vec3s(*v));
-            } else {
-                openvdb::CoordBBox tile;
-                v.getBoundingBox(tile);
-                grid->tree().fill(tile, openvdb::Vec3s(*v), v.isValueOn());
-            }
-        }
-        grid->setTransform(d->transform().copy());
-    } else {
-        throw InputError(label + ": a colour grid must hold vec3 values, this one holds " + type);
-    }
+    // Colours need no double precision: converted, as density grids are.
+    const openvdb::Vec3SGrid::Ptr grid = floatVec3Copy(base);
+    if (!grid) throw InputError(label + ": a colour grid must hold vec3 values, this one holds " + type);
     if (grid->transform() != density.grid().transform()) {
         throw InputError(label + ": its transform differs from that of the density grid " + density.label() +
                          "; zeta samples both in one index space");

@@ -157,6 +157,27 @@ TEST(MotionBlur, SparseAndDenseAgreeWithMovingShadows)
     }
 }
 
+TEST(MotionBlur, ACropAndAnyThreadCountHoldTheWholeRendersPixels)
+{
+    const VolumeScene scene = turningSphere();
+    RenderSettings s;
+    s.width = 32;
+    s.height = 24;
+    s.motion.enabled = true;
+    s.motion.samples = 3;
+    s.motion.fps = 2.0;
+    const RenderResult whole = render(scene, s);
+    s.threads = 1;
+    EXPECT_EQ(render(scene, s).image.rgba, whole.image.rgba);
+    s.crop = PixelRect{5, 3, 27, 17};
+    const RenderResult part = render(scene, s);
+    for (int j = s.crop->y0; j < s.crop->y1; ++j) {
+        for (int i = s.crop->x0; i < s.crop->x1; ++i) {
+            for (int c = 0; c < 4; ++c) ASSERT_EQ(part.image.pixel(i, j)[c], whole.image.pixel(i, j)[c]) << i << "," << j;
+        }
+    }
+}
+
 /// The message of what @a f throws, "" if nothing.
 template <typename F>
 std::string
