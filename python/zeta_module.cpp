@@ -73,6 +73,7 @@ expectedOf()
     else if constexpr (std::is_integral_v<T>) return "an integer";
     else if constexpr (std::is_floating_point_v<T>) return "a number";
     else if constexpr (std::is_same_v<T, std::pair<int, int>>) return "a pair of integers (width, height)";
+    else if constexpr (std::is_same_v<T, std::pair<double, double>>) return "a pair of numbers";
     else if constexpr (std::is_same_v<T, std::array<int, 4>>) return "4 integers (x0, y0, x1, y1)";
     else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings";
     else if constexpr (std::is_same_v<T, std::vector<double>>) return "3 numbers (or one for all three)";
@@ -167,7 +168,8 @@ sourceOf(const py::object& source, RenderJob& job, VolumeGrids& grids, bool& fro
             else if (role == "emission") grids.emission = g;
             else if (role == "temperature") grids.temperature = g;
             else if (role == "color") grids.color = g;
-            else throw InputError("grids: unknown role '" + role + "' (density, emission, temperature, color)");
+            else if (role == "velocity") grids.velocity = g;
+            else throw InputError("grids: unknown role '" + role + "' (density, emission, temperature, color, velocity)");
         }
     } else {
         grids.density = requireGrid(source, "zeta.render");
@@ -181,6 +183,8 @@ frameOf(Settings& k, RenderJob& job)
 {
     VolumeBinding& b = job.scene.volume;
     k.take("grid", b.density);
+    std::string velocity;
+    if (k.take("velocity", velocity)) b.velocity = velocity;
     k.take("sanitize", b.sanitize);
     k.take("from_level_set", b.fromLevelSet);
 
@@ -288,6 +292,14 @@ settingsOf(Settings& k, RenderJob& job)
     if (k.take("fov", fov)) s.camera.fovDegrees = fov;
     double ortho;
     if (k.take("ortho", ortho)) s.camera.orthoWidth = ortho;
+    std::pair<double, double> range;
+    if (k.take("clip", range)) std::tie(s.camera.clipNear, s.camera.clipFar) = range;
+    k.take("deep", s.deep);
+    k.take("deep_samples", s.deepSamples);
+    k.take("motion_blur", s.motion.enabled);
+    if (k.take("shutter", range)) std::tie(s.motion.open, s.motion.close) = range;
+    k.take("fps", s.motion.fps);
+    k.take("motion_samples", s.motion.samples);
     k.take("reference", job.accuracy.reference);
     k.take("estimate_error", job.accuracy.estimateError);
     double tolerance;
@@ -321,6 +333,32 @@ arrayOf(const std::vector<float>& values, int height, int width, int channels)
     py::array_t<float> a(shape);
     std::copy(values.begin(), values.end(), a.mutable_data());
     return a;
+}
+
+/// A deep image as NumPy arrays: per pixel its sample count (HxW), every sample's R G B A Z
+/// ZBack (Nx6, pixels in row order, each front to back) and layer values (NxL).
+py::dict
+deepOf(const DeepImage& deep)
+{
+    std::vector<std::uint32_t> counts;
+    std::vector<float> samples, layers;
+    for (std::size_t p = 0; p < deep.pixels.size(); ++p) {
+        counts.push_back(std::uint32_t(deep.pixels[p].size()));
+        for (const DeepSample& s : deep.pixels[p]) samples.insert(samples.end(), {s.R, s.G, s.B, s.A, s.Z, s.ZBack});
+        layers.insert(layers.end(), deep.layerValues[p].begin(), deep.layerValues[p].end());
+    }
+    const py::ssize_t n = py::ssize_t(samples.size() / 6), l = py::ssize_t(deep.layers.size());
+    py::array_t<std::uint32_t> count({py::ssize_t(deep.height), py::ssize_t(deep.width)});
+    std::copy(counts.begin(), counts.end(), count.mutable_data());
+    py::array_t<float> rgbaz({n, py::ssize_t(6)}), values({n, l});
+    std::copy(samples.begin(), samples.end(), rgbaz.mutable_data());
+    std::copy(layers.begin(), layers.end(), values.mutable_data());
+    py::dict d;
+    d["counts"] = count;
+    d["samples"] = rgbaz;
+    d["layers"] = deep.layers;
+    d["layer_values"] = values;
+    return d;
 }
 
 py::dict
@@ -424,6 +462,7 @@ renderPy(const py::object& source, const std::optional<py::function>& progress, 
     result["aovs"] = aovs;
     result["stats"] = statsOf(*out);
     result["window"] = py::make_tuple(image.window.x0, image.window.y0, image.window.x1, image.window.y1);
+    if (out->deep) result["deep"] = deepOf(*out->deep);
     return result;
 }
 
@@ -448,10 +487,12 @@ PYBIND11_MODULE(zeta, module)
 "aovs": {name: HxW float32}, "stats": {...}, "window": (x0, y0, x1, y1)}.
 
 source: a .vdb path, a .json scene file, a pyopenvdb grid (the density), or a dict
-{"density": grid, "emission"|"temperature": grid, "color": grid}. Settings are keywords
-with the CLI's names and defaults (res=(w, h), step, extinction, scattering, emission,
-lights=[{"direction": (x, y, z)}], aovs=[...], crop, tile=(i, n), threads, model="vdb_render",
-...). progress(fraction) is called on this thread; cancel=zeta.CancelToken() stops the render
+{"density": grid, "emission"|"temperature": grid, "color": grid, "velocity": grid}. Settings are
+keywords with the CLI's names and defaults (res=(w, h), step, extinction, scattering, emission,
+lights=[{"direction": (x, y, z)}], aovs=[...], crop, tile=(i, n), threads, clip=(near, far),
+motion_blur=True with shutter=(open, close), fps, motion_samples, velocity="name";
+deep=True adds "deep": {"counts": HxW, "samples": Nx6 R G B A Z ZBack, "layers", "layer_values"};
+model="vdb_render", ...). progress(fraction) is called on this thread; cancel=zeta.CancelToken() stops the render
 when another thread calls token.cancel() (zeta.Cancelled); Ctrl-C cancels (KeyboardInterrupt);
 bad input raises zeta.InputError (a ValueError) naming what is wrong.)doc");
 }

@@ -226,3 +226,34 @@ def test_the_pipeline_example_renders_with_progress_and_a_cancel():
     assert "progress 100%" in out, out
     assert "rendered 320x240" in out, out
     assert out.strip().endswith("cancelled"), out
+
+
+def test_motion_blur_and_clip_from_grids_in_memory():
+    density = vdb.FloatGrid()
+    density.fill((0, 0, 0), (15, 15, 15), 1.0)
+    velocity = vdb.Vec3SGrid((12.0, 0.0, 0.0))
+    still = zeta.render(density, res=(40, 30), extinction=0.2)
+    blurred = zeta.render({"density": density, "velocity": velocity}, res=(40, 30), extinction=0.2,
+                          motion_blur=True, fps=1.0, shutter=(-0.5, 0.5), motion_samples=8)
+    assert blurred["stats"]["rays"] == 8 * still["stats"]["rays"]
+    assert np.abs(blurred["image"] - still["image"]).max() > 0.05
+    clipped = zeta.render(density, res=(40, 30), extinction=0.2, clip=(0.0, 1e-3))
+    assert clipped["image"].max() == 0.0
+    with pytest.raises(zeta.InputError, match="shutter: expected a pair of numbers"):
+        zeta.render(density, motion_blur=True, shutter="0,1")
+
+
+def test_a_deep_image_comes_back_as_arrays_that_flatten_to_the_image():
+    density = vdb.FloatGrid()
+    density.fill((0, 0, 0), (15, 15, 15), 0.5)
+    r = zeta.render(density, res=(24, 18), extinction=0.3, deep=True, deep_samples=4, aovs=["emission"])
+    deep = r["deep"]
+    assert deep["counts"].shape == (18, 24) and deep["counts"].max() <= 4
+    assert deep["samples"].shape == (int(deep["counts"].sum()), 6)
+    assert deep["layers"] == ["emission.R", "emission.G", "emission.B"]
+    flat = np.zeros((18 * 24, 4))
+    first = np.concatenate(([0], np.cumsum(deep["counts"].ravel()))).astype(np.int64)
+    for p in range(18 * 24):
+        for s in deep["samples"][first[p]:first[p + 1]]:
+            flat[p] += (1.0 - flat[p, 3]) * s[:4]
+    assert np.abs(flat.reshape(18, 24, 4) - r["image"]).max() < 1e-5
