@@ -16,9 +16,7 @@
 #include <openvdb/openvdb.h>
 #include <tbb/enumerable_thread_specific.h>
 
-#include <cmath>
 #include <functional>
-#include <limits>
 #include <optional>
 #include <type_traits>
 #include <vector>

@@ -6,6 +6,7 @@
 /// lights and moving shadows; bad velocity grids and combinations are refused by name.
 
 #include "render/renderer.h"
+#include "support/input_error.h"
 #include "support/test_volumes.h"
 #include "zeta/error.h"
 #include "zeta/image_difference.h"
@@ -178,18 +179,6 @@ TEST(MotionBlur, ACropAndAnyThreadCountHoldTheWholeRendersPixels)
     }
 }
 
-/// The message of what @a f throws, "" if nothing.
-template <typename F>
-std::string
-errorOf(F&& f)
-{
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(MotionBlur, BadVelocityGridsAndCombinationsAreRefusedByName)
 {
@@ -197,36 +186,36 @@ TEST(MotionBlur, BadVelocityGridsAndCombinationsAreRefusedByName)
     Scene s;
     s.settings.motion.enabled = true;
     const auto box = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {7, 7, 7}), 1.0f);
-    EXPECT_NE(errorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box}); }).find("motion blur needs a velocity grid"),
+    EXPECT_NE(test::inputErrorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box}); }).find("motion blur needs a velocity grid"),
               std::string::npos);
     const auto scalar = test::voxelBox(openvdb::CoordBBox({0, 0, 0}, {7, 7, 7}), 1.0f);
     scalar->setName("speed");
-    EXPECT_NE(errorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, scalar}); })
+    EXPECT_NE(test::inputErrorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, scalar}); })
                   .find("speed: a velocity grid must hold vec3 values, this one holds float"),
               std::string::npos);
     auto scaled = openvdb::Vec3SGrid::create(openvdb::Vec3s(1.0f));
     scaled->setName("vel");
     scaled->setTransform(openvdb::math::Transform::createLinearTransform(2.0));
-    EXPECT_NE(errorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, scaled}); })
+    EXPECT_NE(test::inputErrorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, scaled}); })
                   .find("vel: its transform differs from that of the density grid"),
               std::string::npos);
     auto infinite = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
     infinite->setName("vel");
     infinite->tree().setValue(openvdb::Coord(1, 2, 3), openvdb::Vec3s(0.0f, INFINITY, 0.0f));
-    EXPECT_NE(errorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, infinite}); })
+    EXPECT_NE(test::inputErrorOf([&] { VolumeScene::fromGrids(s, VolumeGrids{box, nullptr, nullptr, nullptr, infinite}); })
                   .find("must be finite"),
               std::string::npos);
 
     const VolumeScene scene = movingBox(Vec3d(kSpeed, 0.0, 0.0));
     RenderSettings cached = lookingDown();
     cached.shadows = ShadowMode::Cache;
-    EXPECT_NE(errorOf([&] { render(scene, cached); }).find("--motion-blur with --shadows cache"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { render(scene, cached); }).find("--motion-blur with --shadows cache"), std::string::npos);
     RenderSettings deep = lookingDown();
     deep.deep = true;
-    EXPECT_NE(errorOf([&] { render(scene, deep); }).find("--motion-blur with --deep"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { render(scene, deep); }).find("--motion-blur with --deep"), std::string::npos);
     RenderSettings depth = lookingDown();
     depth.aovs = {"depth"};
-    EXPECT_NE(errorOf([&] { render(scene, depth); }).find("--motion-blur with --aov depth"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { render(scene, depth); }).find("--motion-blur with --aov depth"), std::string::npos);
     for (const auto& [open, close, fps, n] : {std::tuple{0.5, -0.5, 24.0, 16}, std::tuple{0.0, 0.5, 0.0, 16},
                                               std::tuple{0.0, 0.5, 24.0, 0}}) {
         RenderSettings bad = lookingDown();

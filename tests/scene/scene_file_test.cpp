@@ -2,6 +2,7 @@
 /// structs' defaults, a number means grey, relative paths resolve against the scene file's
 /// folder, and every bad document is refused with one line naming the file and JSON path.
 
+#include "support/input_error.h"
 #include "support/test_volumes.h"
 #include "zeta/error.h"
 #include "zeta/scene_file.h"
@@ -38,23 +39,12 @@ writeFile(const fs::path& dir, const std::string& name, const std::string& text)
     return path.string();
 }
 
-/// The message of the InputError @a f throws; "no error" if it returns.
-std::string
-errorOf(const std::function<void()>& f)
-{
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "no error";
-}
 
 /// The message parseScene gives for the document @a text, named "scene.json".
 std::string
 parseError(const std::string& text)
 {
-    return errorOf([&] { parseScene(json::parse(text), kBase, "scene.json"); });
+    return test::inputErrorOf([&] { parseScene(json::parse(text), kBase, "scene.json"); });
 }
 
 Scene
@@ -233,10 +223,10 @@ TEST(SceneFile, ParaViewTransferFunction)
     EXPECT_EQ(plain.transferFunction->extinction, (std::vector<std::pair<double, double>>{{0, 1}, {1, 3}}));
 
     const std::string file = (dir / "scene.json").string();
-    EXPECT_EQ(errorOf([&] { scene(R"({"paraview": "maps/no_opacity.json"})"); }),
+    EXPECT_EQ(test::inputErrorOf([&] { scene(R"({"paraview": "maps/no_opacity.json"})"); }),
               file + ": transfer_function.extinction: required: the ParaView map has no opacity \"Points\"");
     // The colour map's own errors name it, after the key that led there.
-    const std::string missing = errorOf([&] { scene(R"({"paraview": "maps/missing.json"})"); });
+    const std::string missing = test::inputErrorOf([&] { scene(R"({"paraview": "maps/missing.json"})"); });
     EXPECT_EQ(missing.rfind(file + ": transfer_function.paraview: " + (dir / "maps/missing.json").string() + ": ", 0),
               0u)
         << missing;
@@ -354,27 +344,27 @@ TEST(SceneFile, SyntaxErrorsGiveLineAndColumn)
     const fs::path dir = test::scratchFolder();
     const std::string path = writeFile(dir, "scene.json", "{\n  \"volume\": {\"file\": \"a.vdb\"},\n"
                                                           "  \"render\": {\"step\": }\n}\n");
-    EXPECT_EQ(errorOf([&] { loadSceneFile(path); }),
+    EXPECT_EQ(test::inputErrorOf([&] { loadSceneFile(path); }),
               path + ": line 3, column 22: syntax error while parsing value - unexpected '}'; expected '[', '{', or "
                      "a literal");
 
     const std::string empty = writeFile(dir, "empty.json", "");
-    EXPECT_EQ(errorOf([&] { loadSceneFile(empty); }),
+    EXPECT_EQ(test::inputErrorOf([&] { loadSceneFile(empty); }),
               empty + ": line 1, column 1: syntax error while parsing value - unexpected end of input; expected '[', "
                       "'{', or a literal");
 
     const std::string huge = writeFile(dir, "huge.json", R"({"volume": {"file": "a.vdb"}, "render": {"step": 1e400}})");
-    EXPECT_EQ(errorOf([&] { loadSceneFile(huge); }), huge + ": number overflow parsing '1e400'");
+    EXPECT_EQ(test::inputErrorOf([&] { loadSceneFile(huge); }), huge + ": number overflow parsing '1e400'");
 
     const std::string missing = (dir / "missing.json").string();
-    EXPECT_EQ(errorOf([&] { loadSceneFile(missing); }), missing + ": no such scene file");
+    EXPECT_EQ(test::inputErrorOf([&] { loadSceneFile(missing); }), missing + ": no such scene file");
 }
 
 TEST(SceneFile, DuplicateKeysAreErrors)
 {
     const fs::path dir = test::scratchFolder();
     const auto load = [&](const std::string& text) {
-        return errorOf([&] { loadSceneFile(writeFile(dir, "scene.json", text)); });
+        return test::inputErrorOf([&] { loadSceneFile(writeFile(dir, "scene.json", text)); });
     };
     const std::string file = (dir / "scene.json").string();
     EXPECT_EQ(load(R"({"volume": {"file": "a.vdb"}, "camera": {"fov": 40, "fov": 50}})"),
@@ -385,14 +375,14 @@ TEST(SceneFile, DuplicateKeysAreErrors)
               file + ": volume: duplicate key");
     // The same key in two different objects is fine.
     EXPECT_EQ(load(R"({"volume": {"file": "a.vdb"}, "outputs": [{"path": "a.exr"}, {"path": "b.exr"}]})"),
-              "no error");
+              "");
 }
 
 TEST(SceneFile, NonFiniteNumbersInABuiltDocument)
 {
     json doc = json::parse(R"({"volume": {"file": "a.vdb"}})");
     doc["render"]["step"] = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(errorOf([&] { parseScene(doc, kBase, "built"); }), "built: render.step: expected a finite number");
+    EXPECT_EQ(test::inputErrorOf([&] { parseScene(doc, kBase, "built"); }), "built: render.step: expected a finite number");
     // Integers a program puts in a document are signed; a seed may still be one.
     doc = json{{"volume", {{"file", "a.vdb"}}}, {"render", {{"seed", 7}, {"threads", 2}}}};
     EXPECT_EQ(parseScene(doc, kBase, "built").settings.seed, 7u);

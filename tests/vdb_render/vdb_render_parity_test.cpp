@@ -2,6 +2,7 @@
 /// same scenes, vdb_render's quirks pinned on small synthetic volumes, and the option glue.
 
 #include "cli/vdb_render_options.h"
+#include "support/input_error.h"
 #include "support/test_volumes.h"
 #include "vdb_render/vdb_render_model.h"
 #include "zeta/error.h"
@@ -490,18 +491,6 @@ parse(const cli::VdbRenderArgs& a, const std::string& step = "", const std::stri
     return cli::vdbRenderSettings(a, step, lookat, /*up=*/"", fov, /*res=*/"", /*threads=*/"");
 }
 
-/// The InputError message of @a f, or "" if it does not throw one.
-template <typename F>
-std::string
-inputError(F&& f)
-{
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(VdbRenderOptions, DefaultsAreVdbRenders)
 {
@@ -529,7 +518,7 @@ TEST(VdbRenderOptions, LightWithThreeNumbersKeepsColour07)
     s = parse(a);
     EXPECT_EQ(s.lightColor, Vec3d(0.5, 0.25, 2.0));
     a.light = "1,2,3,4";
-    EXPECT_NE(inputError([&] { parse(a); }).find("--light"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { parse(a); }).find("--light"), std::string::npos);
 }
 
 TEST(VdbRenderOptions, SharedOptionsTakeVdbRendersMeaning)
@@ -553,16 +542,16 @@ TEST(VdbRenderOptions, ExclusiveOptionsAreRefused)
 {
     cli::VdbRenderArgs a;
     a.focal = "35";
-    EXPECT_NE(inputError([&] { parse(a, "", "", "40"); }).find("--fov and --focal"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { parse(a, "", "", "40"); }).find("--fov and --focal"), std::string::npos);
     a = cli::VdbRenderArgs{};
     a.rotate = "0,10,0";
-    EXPECT_NE(inputError([&] { parse(a, "", "0,0,0"); }).find("--lookat and --rotate"), std::string::npos);
+    EXPECT_NE(test::inputErrorOf([&] { parse(a, "", "0,0,0"); }).find("--lookat and --rotate"), std::string::npos);
 }
 
 TEST(VdbRenderOptions, BadValuesNameTheirOption)
 {
     const auto expectNamed = [](const cli::VdbRenderArgs& a, const std::string& step, const std::string& option) {
-        const std::string message = inputError([&] { parse(a, step); });
+        const std::string message = test::inputErrorOf([&] { parse(a, step); });
         EXPECT_NE(message.find(option), std::string::npos) << "'" << message << "' should name " << option;
     };
     cli::VdbRenderArgs a;
