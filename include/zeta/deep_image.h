@@ -88,8 +88,10 @@ Image flattenDeepImage(const DeepImage& deep, std::optional<double> holdout = st
 /// @brief A deep scanline OpenEXR with channels R G B A Z ZBack and the layers (float), the
 /// metadata as string attributes and the camera as standard ones.
 /// @param compression none or zips: the codecs of ours that OpenEXR takes for deep data (others are refused)
+/// @param threads how many threads compress its scanlines at once (as writeExr); the file is the same either way
 /// @throw InputError naming the file if it cannot be written.
-void writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression compression = ExrCompression::Zips);
+void writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression compression = ExrCompression::Zips,
+                  int threads = 1);
 
 /// @brief Read a deep scanline OpenEXR's R G B A Z ZBack (missing channels read as 0), and
 /// every other channel as a layer, in file order.

@@ -363,7 +363,7 @@ writeOutputs(const RenderOutput& output, const std::vector<Output>& outputs)
     for (const Output& out : outputs) {
         if (out.deep) {
             if (!output.deep) throw InputError("--deep " + out.path + ": the render made no deep image");
-            writeDeepExr(withDeepLayers(*output.deep, out.aovs), out.path, deepCompressionOf(out));
+            writeDeepExr(withDeepLayers(*output.deep, out.aovs), out.path, deepCompressionOf(out), output.stats.threads);
         } else if (hasExtension(out.path, ".exr")) {
             writeExr(withLayers(output.image, out.aovs), out.path, output.stats.threads, out.exr);
         } else {

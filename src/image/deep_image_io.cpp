@@ -11,6 +11,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfPartType.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -115,7 +116,7 @@ deepCodecOf(ExrCompression c, const std::string& path)
 } // namespace
 
 void
-writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression compression)
+writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression compression, int threads)
 {
     const Imf::Compression codec = deepCodecOf(compression, path);
     checkLayerValues(image, path);
@@ -133,7 +134,9 @@ writeDeepExr(const DeepImage& image, const std::string& path, ExrCompression com
             DeepImage& samples = const_cast<DeepImage&>(image);
             DeepBuffer buffer(samples, header.dataWindow(), nullptr);
             buffer.point(samples);
-            Imf::DeepScanLineOutputFile file(tmp.c_str(), header, 0);
+            // Why threads: zips over a 640x480 deep image of 2 M samples took 0.4 s on one.
+            if (threads > 1 && Imf::globalThreadCount() < threads) Imf::setGlobalThreadCount(threads);
+            Imf::DeepScanLineOutputFile file(tmp.c_str(), header, threads > 1 ? threads : 0);
             file.setFrameBuffer(buffer.fb);
             file.writePixels(image.height);
         } catch (const std::exception& e) {

@@ -60,6 +60,10 @@ mergeDeepSteps(const DeepSteps& recorded, int maxSamples, std::vector<DeepSample
     if (kept == 0) return;
     const int budget = std::max(1, maxSamples);
     const bool eachStep = kept <= budget;
+    // At most a sample a kept step: one allocation each, not a vector's doublings.
+    const std::size_t most = std::size_t(std::min(kept, budget));
+    out.reserve(out.size() + most);
+    outLayers.reserve(outLayers.size() + most * stride);
     const double share = (1.0 - T) / budget;
     const int stepsPerSample = (kept + budget - 1) / budget;
     // Why the depths are kept increasing in float: at large distances two step ends a float
