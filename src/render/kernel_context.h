@@ -92,6 +92,7 @@ struct KernelContext {
     RayAovs::DeepLayers deepLayers;
     // Motion blur (the kernels with AOVs): a moving medium, null if static.
     const openvdb::Vec3SGrid* velocity = nullptr;
+    double motionReach = 0.0;  ///< voxels the moving medium's samples read away from where they are
     openvdb::Mat3d velocityToIndex = openvdb::Mat3d::identity();  ///< index image of a world velocity
     double shutterOpen = 0.0, shutterClose = 0.0;  ///< frames from the frame
     double fps = 24.0;

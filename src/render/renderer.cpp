@@ -138,6 +138,7 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
     if (reach > 0.0 && !c.box.empty()) c.box.expand(std::ceil(reach));
     if (reach > 0.0) {
         c.velocity = scene.velocity.get();
+        c.motionReach = reach;
         for (int a = 0; a < 3; ++a) {
             openvdb::Vec3d e(0.0);
             e[a] = 1.0;
@@ -263,7 +264,7 @@ voxelsOf(KernelContext& c, FrameResources& r, const VolumeScene& scene, const Re
     const bool mapped = effects.lights && s.shadows == ShadowMode::Map;
     control.check();
     if (!s.dense || cached || mapped) {
-        r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler, c.velocity ? motionReach(scene, s) : 0.0);
+        r.topology = std::make_unique<SpanTopology>(spanGrids, s.sampler, c.motionReach);
     }
     control.check();
     if (s.dense) {
