@@ -300,6 +300,10 @@ settingsOf(Settings& k, RenderJob& job)
     if (k.take("shutter", range)) std::tie(s.motion.open, s.motion.close) = range;
     k.take("fps", s.motion.fps);
     k.take("motion_samples", s.motion.samples);
+    std::string integrator;
+    if (k.take("integrator", integrator)) s.integrator = parseChoice<Integrator>("integrator", integrator);
+    k.take("spp", s.path.spp);
+    k.take("max_bounces", s.path.maxBounces);
     k.take("reference", job.accuracy.reference);
     k.take("estimate_error", job.accuracy.estimateError);
     double tolerance;
@@ -373,6 +377,9 @@ statsOf(const RenderOutput& out)
     d["spans"] = s.spans;
     d["terminated"] = s.terminated;
     d["capped_rays"] = s.cappedRays;
+    d["scatterings"] = s.scatterings;
+    d["majorant_violations"] = s.majorantViolations;
+    d["pixels_above_tolerance"] = s.pixelsAboveTolerance;
     d["setup_seconds"] = s.setupSeconds;
     d["seconds"] = s.seconds;
     d["threads"] = s.threads;
@@ -491,6 +498,7 @@ source: a .vdb path, a .json scene file, a pyopenvdb grid (the density), or a di
 keywords with the CLI's names and defaults (res=(w, h), step, extinction, scattering, emission,
 lights=[{"direction": (x, y, z)}], aovs=[...], crop, tile=(i, n), threads, clip=(near, far),
 motion_blur=True with shutter=(open, close), fps, motion_samples, velocity="name";
+integrator="path" with spp, max_bounces, seed, tolerance (aovs=["variance"] for the noise);
 deep=True adds "deep": {"counts": HxW, "samples": Nx6 R G B A Z ZBack, "layers", "layer_values"};
 model="vdb_render", ...). progress(fraction) is called on this thread; cancel=zeta.CancelToken() stops the render
 when another thread calls token.cancel() (zeta.Cancelled); Ctrl-C cancels (KeyboardInterrupt);

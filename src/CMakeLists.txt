@@ -13,6 +13,7 @@ add_library(zeta_lib SHARED
   vdb/dense_grid.cpp
   vdb/leaf_bricks.cpp
   vdb/leaf_occupancy.cpp
+  vdb/majorant_grid.cpp
   vdb/light_columns.cpp
   vdb/vdb_file.cpp
   generate/fractal_cloud.cpp
@@ -35,6 +36,9 @@ add_library(zeta_lib SHARED
   render/kernels_emission_absorption.cpp
   render/kernels_single_scattering.cpp
   render/kernels_transfer_function.cpp
+  render/path_setup.cpp
+  render/path_kernels_absorbing.cpp
+  render/path_kernels_scattering.cpp
   render/shadow_cache.cpp
   render/shadow_map.cpp
   render/settings_validation.cpp
@@ -46,6 +50,7 @@ add_library(zeta_lib SHARED
   accuracy/reference.cpp
   accuracy/error_estimate.cpp
   accuracy/accuracy_study.cpp
+  accuracy/path_study.cpp
   image/image_io.cpp
   image/deep_compositing.cpp
   image/deep_image_io.cpp
@@ -59,7 +64,8 @@ add_library(zeta_lib SHARED
 )
 # The kernels are the library's largest files: each compiles on its own, in parallel.
 set_source_files_properties(render/kernels_emission_absorption.cpp render/kernels_single_scattering.cpp
-                            render/kernels_transfer_function.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+                            render/kernels_transfer_function.cpp render/path_kernels_absorbing.cpp
+                            render/path_kernels_scattering.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The SIMD kernels, each for its instruction set (simd_level.cpp dispatches at run time, so the
 # library itself stays baseline x86-64). Alone in their units, without the precompiled headers
 # (built for the baseline) or unity batches (which would spread the flags to other files).

@@ -43,6 +43,7 @@ else()
     integrate/depth_march_test.cpp
     simd/brick_run_test.cpp
     integrate/convergence_order_test.cpp
+    integrate/slab_reference_test.cpp
     render/analytic_box_test.cpp
     render/hard_cases_test.cpp
     render/sparse_dense_test.cpp
@@ -52,6 +53,8 @@ else()
     render/deep_pixel_test.cpp
     render/deep_render_test.cpp
     render/motion_blur_test.cpp
+    render/path_tracing_test.cpp
+    render/path_majorants_test.cpp
     render/effects_test.cpp
     render/shadow_map_test.cpp
     vdb_render/vdb_render_camera_test.cpp
@@ -59,6 +62,7 @@ else()
     vdb_render/vdb_render_simd_test.cpp
     accuracy/accuracy_study_test.cpp
     accuracy/error_estimate_test.cpp
+    accuracy/path_study_test.cpp
     scene/blackbody_test.cpp
     scene/transfer_function_test.cpp
     scene/scene_file_test.cpp
@@ -80,6 +84,7 @@ else()
     cli/convert_cli_test.cpp
     cli/deep_cli_test.cpp
     cli/motion_cli_test.cpp
+    cli/path_cli_test.cpp
     cli/fuzz_regression_test.cpp
     cli/front_end_cli_test.cpp
     cli/launcher_cli_test.cpp
@@ -93,7 +98,7 @@ endif()
 set(zeta_test_optimization -O1)
 
 # The volumes and settings both test programs build their cases from, compiled once.
-add_library(zeta_test_support STATIC support/test_volumes.cpp)
+add_library(zeta_test_support STATIC support/test_volumes.cpp support/slab_reference.cpp)
 target_compile_options(zeta_test_support PRIVATE ${zeta_test_optimization})
 target_include_directories(zeta_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(zeta_test_support PUBLIC zeta_internal GTest::gtest)

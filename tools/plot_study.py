@@ -10,6 +10,12 @@ CSV's pareto column) is a black staircase through ringed points.
     python3 tools/plot_study.py study.csv study.png [--title=TEXT]
     python3 tools/plot_study.py tolerance.csv tolerance.png --mode=tolerance [--title=TEXT]
 
+    python3 tools/plot_study.py path_study.csv path_study.png --mode=path [--title=TEXT]
+
+In path mode (`zeta study --integrator path`): the path integrator's RMSE against its time
+through its paths a pixel, with its own noise estimate dashed and the 1/sqrt(time) slope,
+and the march's single-scattering image as one marker.
+
 In tolerance mode: the true and the estimated max error against the requested tolerance,
 log-log, with the line y = x (below it: the tolerance is met).
 
@@ -42,6 +48,7 @@ REQUIRED_COLUMNS = ("rule", "zeta", "table_size", "step_voxels", "median_seconds
 TOLERANCE_COLUMNS = ("tolerance", "step_voxels", "estimated_max_error", "max_error")
 MODE_STUDY = "study"
 MODE_TOLERANCE = "tolerance"
+MODE_PATH = "path"
 TOLERANCE_FIGURE_INCHES = (7.0, 6.0)
 
 RULE_COLOURS = {"riemann": "tab:blue", "max": "tab:orange", "linear": "tab:green", "exact": "tab:red"}
@@ -142,6 +149,47 @@ def plot_tolerance(plt, rows, title, path):
     fig.savefig(path, format="png", dpi=DPI, bbox_inches="tight")
 
 
+def read_path_rows(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise ValueError("%s: no runs" % path)
+    for r in rows:
+        for key in ("median_seconds", "rmse", "estimated_rmse"):
+            r[key] = float(r[key])
+        r["spp"] = int(r["spp"])
+    return rows
+
+
+def plot_path(plt, rows, title, path):
+    fig, ax = plt.subplots(figsize=FIGURE_INCHES)
+    paths = [r for r in rows if r["integrator"] == "path"]
+    t = [r["median_seconds"] for r in paths]
+    ax.plot(t, [r["rmse"] for r in paths], "o-", color="tab:blue",
+            label="path tracing, %s bounces: RMSE against the reference" % paths[0]["max_bounces"])
+    ax.plot(t, [r["estimated_rmse"] for r in paths], "x--", color="tab:blue", alpha=0.6,
+            label="path tracing: its own estimate (variance layer)")
+    for r in paths:
+        ax.annotate("%d spp" % r["spp"], (r["median_seconds"], r["rmse"]), textcoords="offset points",
+                    xytext=(4, 4), fontsize=7)
+    first = paths[0]
+    slope = [first["rmse"] * (first["median_seconds"] / x) ** 0.5 for x in t]
+    ax.plot(t, slope, ":", color="grey", label="1 / sqrt(time)")
+    for r in rows:
+        if r["integrator"] == "march":
+            ax.plot([r["median_seconds"]], [r["rmse"]], "s", color="tab:red", markersize=9,
+                    label="march: single scattering, exact shadows")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("median wall time of one render (s)")
+    ax.set_ylabel("RMSE against the converged path-traced image (R, G, B)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, format="png", dpi=DPI, bbox_inches="tight")
+
+
 def rerun_with_system_python():
     """Re-execute this script under SYSTEM_PYTHON if that is another interpreter (no return)."""
     if not os.path.exists(SYSTEM_PYTHON):
@@ -207,10 +255,12 @@ def main():
     parser.add_argument("csv")
     parser.add_argument("png", help="output image (always PNG, whatever its name)")
     parser.add_argument("--title", default="zeta study")
-    parser.add_argument("--mode", choices=(MODE_STUDY, MODE_TOLERANCE), default=MODE_STUDY,
-                        help="study: RMSE against time; tolerance: achieved against requested error")
+    parser.add_argument("--mode", choices=(MODE_STUDY, MODE_TOLERANCE, MODE_PATH), default=MODE_STUDY,
+                        help="study: RMSE against time; tolerance: achieved against requested error; "
+                             "path: the path integrator's RMSE against time")
     args = parser.parse_args()
-    read, draw = (read_rows, plot) if args.mode == MODE_STUDY else (read_tolerance_rows, plot_tolerance)
+    read, draw = {MODE_STUDY: (read_rows, plot), MODE_TOLERANCE: (read_tolerance_rows, plot_tolerance),
+                  MODE_PATH: (read_path_rows, plot_path)}[args.mode]
 
     try:
         import matplotlib

@@ -22,6 +22,10 @@ constexpr int kMaxTableSize = 1 << 24;
 constexpr int kMaxDeepSamples = 4096;
 /// Most rays a pixel takes for motion blur (--motion-samples).
 constexpr int kMaxMotionSamples = 4096;
+/// Most paths a pixel takes (--spp, and --tolerance's doubling in path mode).
+constexpr int kMaxPathSamples = 1 << 20;
+/// Most scattering events of a path (--max-bounces).
+constexpr int kMaxPathBounces = 1 << 16;
 /// Most worker threads a render asks TBB for.
 constexpr int kMaxThreads = 4096;
 /// Lights a scene may hold: every primary sample loops over all of them.

@@ -51,6 +51,12 @@ enum class Model {
 /// vdb_render's two camera kinds (`-camera persp|ortho`).
 enum class VdbRenderCamera { Perspective, Orthographic };
 
+/// @brief How a render integrates the medium.
+enum class Integrator {
+    March,  ///< the deterministic product/sum: emission, absorption, single scattering
+    Path,   ///< Monte Carlo path tracing: multiple scattering, the background as a light (path_kernel.h)
+};
+
 /// What a frame sequence does when an input frame is missing (`--missing`).
 enum class MissingFrames { Error, Skip };
 
@@ -142,6 +148,15 @@ struct Choices<VdbRenderCamera> {
 };
 
 template <>
+struct Choices<Integrator> {
+    static constexpr std::string_view option = "integrator";
+    static constexpr std::array<Choice<Integrator>, 2> entries{{
+        {Integrator::March, "march", "deterministic: emission, absorption and single scattering, with an error estimate"},
+        {Integrator::Path, "path", "Monte Carlo: multiple scattering, the background lighting the medium, a variance per pixel"},
+    }};
+};
+
+template <>
 struct Choices<MissingFrames> {
     static constexpr std::string_view option = "missing";
     static constexpr std::array<Choice<MissingFrames>, 2> entries{{
@@ -223,9 +238,11 @@ bool vdbRenderShadowCache(const std::string& where, const std::string& model, co
 /// - scatter: the part from lights (one RGB layer per light when there are several) and ambient;
 /// - depth: world distance from the eye where opacity first reaches 1/2 (inf if never), and
 ///   the opacity-weighted mean distance (depth.mean);
-/// - samples: density samples of the pixel's primary ray.
-inline constexpr std::array<std::string_view, 5> kAovNames{"transmittance", "emission", "scatter", "depth",
-                                                           "samples"};
+/// - samples: density samples of the pixel's primary ray (--integrator path: of all its paths);
+/// - variance: --integrator path only: the variance of the pixel's RGB estimate (its squared
+///   standard error, the samples' variance over their number).
+inline constexpr std::array<std::string_view, 6> kAovNames{"transmittance", "emission", "scatter", "depth",
+                                                           "samples",       "variance"};
 
 /// Whether @a name is one of kAovNames.
 bool isAovName(std::string_view name);

@@ -26,6 +26,16 @@ struct MotionBlur {
     int samples = 16;
 };
 
+/// @brief Monte Carlo path tracing (Integrator::Path): its samples and its paths' length.
+struct PathTracing {
+    int spp = 64;          ///< paths a pixel; with a tolerance, the first pass
+    /// Scattering events a path may take: 0 is emission and absorption, 1 single scattering.
+    int maxBounces = 64;
+    /// > 0: each pixel takes more paths (doubling, up to kMaxPathSamples) until the standard
+    /// error of its RGB mean is at most this in every channel.
+    double tolerance = 0.0;
+};
+
 struct RenderSettings {
     int width = 640, height = 480;
     CameraSettings camera;
@@ -51,6 +61,8 @@ struct RenderSettings {
     int deepSamples = 32;
     /// Motion blur from the velocity grid (VolumeBinding::velocity).
     MotionBlur motion;
+    Integrator integrator = Integrator::March;
+    PathTracing path;  ///< Integrator::Path
     /// Render only these pixels of the width x height image (a farm tile); the image holds
     /// them with its window set, and each is bit-identical to the whole render's.
     std::optional<PixelRect> crop;

@@ -15,6 +15,9 @@ struct RenderStats {
     std::uint64_t spans = 0;       ///< spans walked (one per ray on the dense path)
     std::uint64_t terminated = 0;  ///< rays stopped early by --min-transmittance
     std::uint64_t cappedRays = 0;  ///< rays whose march was cut at kMaxRaySamples (render_budget.h)
+    std::uint64_t scatterings = 0;         ///< --integrator path: real collisions paths scattered at
+    std::uint64_t majorantViolations = 0;  ///< --integrator path: samples above their majorant (0 unless a bug)
+    std::uint64_t pixelsAboveTolerance = 0;  ///< --integrator path --tolerance: pixels that hit kMaxPathSamples first
     double boxLength = 0.0;        ///< world ray length inside the support box, summed
     double spanLength = 0.0;       ///< of which inside spans
     double seconds = 0.0;          ///< integration wall time (after setup)
@@ -28,12 +31,13 @@ struct RenderStats {
     std::uint64_t denseBytes = 0;        ///< dense copies (--dense)
     std::uint64_t shadowCacheBytes = 0;  ///< shadow caches (--shadows cache)
     std::uint64_t shadowMapBytes = 0;    ///< shadow maps (--shadows map)
+    std::uint64_t majorantBytes = 0;     ///< the majorant grid (--integrator path)
     std::string effects;           ///< the effects the kernel computed (EffectSet::describe)
     std::string kernel;            ///< how it marched: "optical depth (telescoped), avx512", "product/sum"
 
     double skippedFraction() const { return boxLength > 0.0 ? 1.0 - spanLength / boxLength : 0.0; }
     double samplesPerSecond() const { return seconds > 0.0 ? double(samples) / seconds : 0.0; }
-    std::uint64_t sideBytes() const { return maskBytes + brickBytes + denseBytes + shadowCacheBytes + shadowMapBytes; }
+    std::uint64_t sideBytes() const { return maskBytes + brickBytes + denseBytes + shadowCacheBytes + shadowMapBytes + majorantBytes; }
 
     RenderStats& operator+=(const RenderStats& o)
     {
@@ -44,6 +48,9 @@ struct RenderStats {
         spans += o.spans;
         terminated += o.terminated;
         cappedRays += o.cappedRays;
+        scatterings += o.scatterings;
+        majorantViolations += o.majorantViolations;
+        pixelsAboveTolerance += o.pixelsAboveTolerance;
         boxLength += o.boxLength;
         spanLength += o.spanLength;
         return *this;

@@ -2,6 +2,7 @@
 
 #include "accuracy/error_estimate.h"
 #include "accuracy/reference.h"
+#include "accuracy/study_timing.h"
 #include "core/stopwatch.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
@@ -30,8 +31,6 @@ shadowsName(const std::optional<ShadowMode>& shadows)
 
 namespace {
 
-/// Most renders one run may be timed over (a slip like --repeats 3000 would take hours).
-constexpr int kMaxRepeats = 1000;
 /// Significant digits of times and errors in the CSV.
 constexpr int kCsvDigits = 6;
 /// Significant digits of a step in the CSV (enough for any step typed on the command line).
@@ -112,14 +111,6 @@ private:
     const ProgressCallback& mProgress;
 };
 
-double
-median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string
 general(double v, int digits)
 {
@@ -156,8 +147,8 @@ validate(const StudyPlan& plan)
             throw InputError("--steps: " + general(step, kStepDigits) + " is not a step > 0 (in voxels)");
         }
     }
-    if (plan.repeats < 1 || plan.repeats > kMaxRepeats) {
-        throw InputError("--repeats " + std::to_string(plan.repeats) + ": must be 1 to " + std::to_string(kMaxRepeats));
+    if (plan.repeats < 1 || plan.repeats > kMaxStudyRepeats) {
+        throw InputError("--repeats " + std::to_string(plan.repeats) + ": must be 1 to " + std::to_string(kMaxStudyRepeats));
     }
     if (plan.tolerances.empty()) throw InputError("--tolerances: give at least one tolerance");
     for (double tolerance : plan.tolerances) {

@@ -9,6 +9,7 @@
 #include "zeta/error.h"
 #include "zeta/files.h"
 #include "zeta/image_io.h"
+#include "zeta/limits.h"
 
 #include <algorithm>
 #include <cctype>
@@ -102,7 +103,15 @@ renderZeta(const VolumeScene& volume, const RenderJob& job, const RenderControl&
     if (volume.field) noteLoading(*volume.field, out.warnings);
 
     RenderResult result;
-    if (a.tolerance || a.estimateError) {
+    if (settings.integrator == Integrator::Path) {
+        // A path-traced pixel meets the tolerance by its own samples' standard error.
+        if (a.tolerance) settings.path.tolerance = *a.tolerance;
+        result = render(volume, settings, control);
+        if (result.stats.pixelsAboveTolerance > 0) {
+            out.warnings.push_back("--tolerance " + str(*a.tolerance) + " not met: " + str(result.stats.pixelsAboveTolerance) +
+                                   " pixels reached " + str(kMaxPathSamples) + " paths above it");
+        }
+    } else if (a.tolerance || a.estimateError) {
         EstimatedRender e = a.tolerance ? renderToTolerance(volume, settings, *a.tolerance, control)
                                         : renderWithErrorEstimate(volume, settings, control);
         out.error = summaryOf(e);
@@ -306,6 +315,11 @@ validate(const RenderJob& job)
     if (a.tolerance && !(*a.tolerance > 0.0)) throw InputError("--tolerance " + str(*a.tolerance) + ": must be > 0");
     if (a.reference && (a.estimateError || a.tolerance)) {
         throw InputError("--reference is converged already: it takes neither --estimate-error nor --tolerance");
+    }
+    if (job.scene.settings.integrator == Integrator::Path && (a.reference || a.estimateError)) {
+        throw InputError(std::string(a.reference ? "--reference" : "--estimate-error") +
+                         " is the march's step study; --integrator path estimates its error by the variance of its "
+                         "samples (--aov variance, --tolerance)");
     }
 }
 

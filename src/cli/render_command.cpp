@@ -33,6 +33,7 @@ struct RenderArgs {
     std::string model = "zeta";
     std::string quadrature, zeta, shadows, simd;
     std::string tableSize, step, shadowStep, offset, seed, tolerance;
+    std::string integrator, spp, maxBounces;
     std::string crop, tile, frames, framingFrame, missing = "error";
     bool dense = false, stats = false, jitter = false, reference = false, estimateError = false;
     bool skipExisting = false;
@@ -55,6 +56,14 @@ toScene(const RenderArgs& a)
     if (!a.seed.empty()) s.seed = parseUint64("--seed", a.seed);
     if (a.jitter) s.jitter = true;
     if (a.dense) s.dense = true;
+    if (!a.integrator.empty()) s.integrator = parseChoice<Integrator>("--integrator", a.integrator);
+    const int anyInt = std::numeric_limits<int>::max();
+    if (!a.spp.empty()) s.path.spp = parseInt("--spp", a.spp, -anyInt, anyInt);
+    if (!a.maxBounces.empty()) s.path.maxBounces = parseInt("--max-bounces", a.maxBounces, -anyInt, anyInt);
+    if (s.integrator == Integrator::March && (!a.spp.empty() || !a.maxBounces.empty())) {
+        throw InputError(std::string(a.spp.empty() ? "--max-bounces" : "--spp") +
+                         " is an option of --integrator path (the march takes no samples and no bounces)");
+    }
 
     applyOutputArgs(a.out, scene);
     return scene;
@@ -136,7 +145,8 @@ checkModelOptions(const RenderArgs& a)
         {"--min-transmittance", !sc.minTransmittance.empty()}, {"--eye", !sc.eye.empty()}, {"--ortho", !sc.ortho.empty()},
         {"--clip", !sc.clip.empty()},        {"--motion-blur", sc.motionBlur},        {"--shutter", !sc.shutter.empty()},
         {"--fps", !sc.fps.empty()},          {"--velocity", !sc.velocity.empty()},
-        {"--motion-samples", !sc.motionSamples.empty()},        {"--deep", !a.out.deep.empty()},     {"--deep-samples", !a.out.deepSamples.empty()}};
+        {"--motion-samples", !sc.motionSamples.empty()},        {"--deep", !a.out.deep.empty()},     {"--deep-samples", !a.out.deepSamples.empty()},
+        {"--integrator", !a.integrator.empty()}, {"--spp", !a.spp.empty()},         {"--max-bounces", !a.maxBounces.empty()}};
     auto refuse = [](std::span<const std::pair<const char*, bool>> options, const char* why) {
         for (const auto& [name, given] : options) {
             if (given) throw InputError(std::string(name) + why);
@@ -298,7 +308,8 @@ addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
         ->type_name("FRACTION")->group(numerics);
     cmd->add_flag("--jitter", args->jitter, "Draw the offset per pixel from a seeded hash (turns banding into noise)")
         ->group(numerics);
-    cmd->add_option("--seed", args->seed, "Seed of --jitter (default " + std::to_string(d.seed) + ")")
+    cmd->add_option("--seed", args->seed,
+                    "Seed of --jitter and of --integrator path's random streams (default " + std::to_string(d.seed) + ")")
         ->type_name("UINT64")->group(numerics);
     cmd->add_option("--zeta", args->zeta, "Per-step opacity: " + choiceHelp(d.zeta))
         ->type_name(choiceType<ZetaMode>())->group(numerics);
@@ -327,8 +338,20 @@ addRenderOptions(CLI::App& app, const std::shared_ptr<RenderArgs>& args)
                   "(Richardson); --stats prints its max and RMS")
         ->group(accuracy);
     cmd->add_option("--tolerance", args->tolerance,
-                    "Pick the step so that the estimated max error stays below this (starting from --step)")
+                    "Pick the step so that the estimated max error stays below this (starting from --step); "
+                    "--integrator path: double each pixel's paths until its standard error is at most this")
         ->type_name("ERROR")->group(accuracy);
+
+    const std::string paths = "Path tracing (zeta model)";
+    cmd->add_option("--integrator", args->integrator, "Integrator: " + choiceHelp(d.integrator))
+        ->type_name(choiceType<Integrator>())->group(paths);
+    cmd->add_option("--spp", args->spp,
+                    "--integrator path: paths a pixel (default " + std::to_string(d.path.spp) + "; with --tolerance, the first pass)")
+        ->type_name("N")->group(paths);
+    cmd->add_option("--max-bounces", args->maxBounces,
+                    "--integrator path: scattering events a path may take, 0 emission-absorption, 1 single scattering "
+                    "(default " + std::to_string(d.path.maxBounces) + ")")
+        ->type_name("N")->group(paths);
 
     const std::string farm = "Farm tiles and sequences";
     cmd->add_option("--crop", args->crop,

@@ -18,7 +18,14 @@ printStats(const RenderOutput& r)
     if (r.camera) std::cout << "camera      " << r.camera->describe() << "\n";
     std::cout << "rays        " << s.rays << " (" << s.raysHit << " enter the volume)\n"
               << "samples     " << s.samples << " primary, " << s.shadowSamples << " shadow\n"
-              << "spans       " << s.spans << "\n"
+              << "spans       " << s.spans << "\n";
+    if (s.kernel.rfind("path tracing", 0) == 0) {
+        std::cout << "paths       " << s.rays << ", " << s.scatterings << " scatterings, " << s.majorantViolations
+                  << " samples above their majorant";
+        if (s.pixelsAboveTolerance > 0) std::cout << ", " << s.pixelsAboveTolerance << " pixels above the tolerance";
+        std::cout << "\n";
+    }
+    std::cout
               << "skipped     " << std::setprecision(1) << 100.0 * s.skippedFraction()
               << "% of the ray length inside the volume's box\n"
               << "terminated  " << s.terminated << " rays (transmittance below the cut-off)\n"
@@ -31,7 +38,7 @@ printStats(const RenderOutput& r)
     std::cout << std::setprecision(1) << "side data   " << mib(s.sideBytes()) << " MiB: span mask " << mib(s.maskBytes)
               << ", bricks " << mib(s.brickBytes) << " (" << s.bricksFilled << " of " << s.bricksIndexed
               << " filled), dense " << mib(s.denseBytes) << ", shadow caches " << mib(s.shadowCacheBytes)
-              << ", shadow maps " << mib(s.shadowMapBytes) << "\n";
+              << ", shadow maps " << mib(s.shadowMapBytes) << ", majorants " << mib(s.majorantBytes) << "\n";
     if (r.reference) {
         std::cout << std::scientific << std::setprecision(3) << "reference   step " << std::defaultfloat
                   << r.reference->stepVoxels << " voxels (" << (r.reference->converged ? "converged" : "not converged")

@@ -3,6 +3,7 @@
 #include "cli/progress_bar.h"
 #include "cli/scene_options.h"
 #include "zeta/accuracy_study.h"
+#include "zeta/path_study.h"
 #include "zeta/error.h"
 #include "zeta/files.h"
 
@@ -11,6 +12,8 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <fstream>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -44,6 +47,7 @@ const std::string kPython = "python3";
 struct StudyArgs {
     SceneArgs scene;
     std::string out, repeats, steps, tolerances;
+    std::string integrator, spps, referenceSpp;
 };
 
 RenderSettings
@@ -96,6 +100,7 @@ struct PlotFailure {
 /// tolerance.csv's achieved error against requested tolerance.
 const std::string kPlotModeStudy = "study";
 const std::string kPlotModeTolerance = "tolerance";
+const std::string kPlotModePath = "path";
 
 /// @brief Runs `python3 tools/plot_study.py CSV OUT --title=TITLE --mode=MODE` (no shell) and waits.
 /// @return its exit status, kExitCommandNotFound if python3 could not be started.
@@ -149,11 +154,63 @@ printReference(const StudyReference& r)
     std::cout << std::setprecision(3) << ", " << r.seconds << " s\n";
 }
 
+/// `zeta study --integrator path`: paths a pixel swept against a converged path-traced image.
+void
+runPathStudy(const StudyArgs& a, Scene scene)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!a.steps.empty() || !a.tolerances.empty()) {
+        throw InputError(std::string(a.steps.empty() ? "--tolerances" : "--steps") +
+                         " sweeps the march; --integrator path sweeps --spps");
+    }
+    PathStudyPlan plan;
+    constexpr int kAnyInt = std::numeric_limits<int>::max();  // the range is validate()'s job
+    if (!a.repeats.empty()) plan.repeats = parseInt("--repeats", a.repeats, -kAnyInt, kAnyInt);
+    if (!a.spps.empty()) {
+        plan.spp.clear();
+        for (double n : parseNumberList("--spps", a.spps)) {
+            if (n != std::floor(n) || !(std::abs(n) < 1e9)) throw InputError("--spps " + a.spps + ": must be whole numbers");
+            plan.spp.push_back(int(n));
+        }
+    }
+    if (!a.referenceSpp.empty()) plan.referenceSpp = parseInt("--reference-spp", a.referenceSpp, -kAnyInt, kAnyInt);
+    validate(plan);
+    validate(scene.settings);
+    checkOutFolder(a.out);
+    const std::string csv = (fs::path(a.out) / "path_study.csv").string();
+    const std::string png = (fs::path(a.out) / "path_study.png").string();
+    PathStudyResult result;
+    {
+        auto bar = std::make_shared<ProgressBar>();
+        result = zeta::runPathStudy(scene, plan, [bar](double f) { bar->update(f); });
+    }
+    for (const std::string& w : result.warnings) std::cerr << "zeta: warning: " << w << "\n";
+    prepareOutFolder(a.out, {csv, png});
+    writeAtomically(csv, [&](const std::string& tmp) { std::ofstream(tmp) << pathStudyCsv(result); });
+    const RenderSettings& s = scene.settings;
+    const std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
+    const bool plotted = plot(csv, png, result.label + ", " + size + ", path tracing", kPlotModePath);
+    std::cout << "zeta study --integrator path: " << result.label << ", " << size << ", up to " << s.path.maxBounces
+              << " bounces, median of " << plan.repeats << " renders a run\n"
+              << "reference: " << result.referenceSpp << " paths a pixel (seed " << s.seed + 1 << "), "
+              << std::setprecision(3) << result.referenceSeconds << " s, its own noise (RMS standard error) "
+              << std::scientific << std::setprecision(2) << result.referenceNoise << std::defaultfloat << "\n\n"
+              << pathStudyMarkdown(result) << "\n";
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "zeta: wrote " << csv << (plotted ? " " + png : "") << " (" << result.rows.size() << " runs, "
+              << std::fixed << std::setprecision(1) << seconds << " s)\n";
+}
+
 void
 run(const StudyArgs& a)
 {
     const auto t0 = std::chrono::steady_clock::now();
-    const Scene sceneFile = sceneFromArgs(a.scene, studyDefaults());
+    Scene sceneFile = sceneFromArgs(a.scene, studyDefaults());
+    if (!a.integrator.empty()) sceneFile.settings.integrator = parseChoice<Integrator>("--integrator", a.integrator);
+    if (sceneFile.settings.integrator == Integrator::Path) return runPathStudy(a, sceneFile);
+    if (!a.spps.empty() || !a.referenceSpp.empty()) {
+        throw InputError(std::string(a.spps.empty() ? "--reference-spp" : "--spps") + " is an option of --integrator path");
+    }
     const RenderSettings& scene = sceneFile.settings;
     validate(scene);
     const StudyPlan plan = toPlan(a);
@@ -219,6 +276,18 @@ addStudyCommand(CLI::App& app)
     }
     cmd->add_option("--tolerances", args->tolerances,
                     "Tolerances (max per-channel error) to render to, comma-separated (default " + tolerances + ")");
+    cmd->add_option("--integrator", args->integrator,
+                    "march (default): sweep the march's rules and steps; path: sweep --spps against a converged path-"
+                    "traced image, beside the march's single scattering (path_study.csv, path_study.png)")
+        ->type_name(choiceType<Integrator>());
+    std::string spps;
+    for (int n : PathStudyPlan{}.spp) spps += (spps.empty() ? "" : ",") + std::to_string(n);
+    cmd->add_option("--spps", args->spps, "--integrator path: paths a pixel to sweep (default " + spps + ")")
+        ->type_name("N,...");
+    cmd->add_option("--reference-spp", args->referenceSpp,
+                    "--integrator path: paths a pixel of the converged reference (default " +
+                        std::to_string(PathStudyPlan{}.referenceSpp) + ")")
+        ->type_name("N");
     return [args] { run(*args); };
 }
 

@@ -4,6 +4,7 @@
 /// ray and lattice it marches, with the hashes that place jittered samples and shutter times.
 
 #include "core/ray_box.h"
+#include "core/majorants.h"
 #include "integrate/optical_table.h"
 #include "integrate/ray_aovs.h"
 #include "integrate/ray_march.h"
@@ -21,6 +22,7 @@
 #include "zeta/deep_image.h"
 #include "zeta/image.h"
 #include "zeta/limits.h"
+#include "zeta/settings.h"
 #include "zeta/stats.h"
 
 #include <openvdb/openvdb.h>
@@ -97,6 +99,11 @@ struct KernelContext {
     double shutterOpen = 0.0, shutterClose = 0.0;  ///< frames from the frame
     double fps = 24.0;
     int motionSamples = 1;                         ///< rays per pixel, one time each
+    // Path tracing (--integrator path).
+    PathTracing path;
+    MajorantView majorants;  ///< rates bounding the extinction, per cube of the density grid
+    openvdb::Mat3d worldToIndex = openvdb::Mat3d::identity();  ///< index image of a world vector
+    openvdb::Mat3d indexToWorld = openvdb::Mat3d::identity();  ///< world image of an index vector
     float* layer(const char* name) const;
     const RenderControl* control = nullptr;  ///< progress per tile; a raised token skips the rest
 };

@@ -5,6 +5,7 @@
 #include "render/arena.h"
 #include "render/deep_pixel.h"
 #include "render/kernels.h"
+#include "render/path_setup.h"
 #include "render/render_budget.h"
 #include "render/shadow_cache.h"
 #include "render/settings_fit.h"
@@ -34,7 +35,6 @@ namespace {
 /// blackbody colour and piecewise-linear maps are smooth enough that linear interpolation
 /// between 4097 nodes stays within 1e-6 relative of the function (blackbody_test pins it).
 constexpr int kFieldTableSize = 4096;
-
 
 openvdb::Vec3d
 safeRatio(const openvdb::Vec3d& a, const openvdb::Vec3d& b)
@@ -66,6 +66,7 @@ addAovLayers(Image& image, const RenderSettings& s, std::size_t lights)
         add("depth_mean.Z");
     }
     if (asksFor(s, "samples")) add("samples.Y");
+    if (asksFor(s, "variance")) addRgb("variance");
 }
 
 /// The scene-dependent tables, owned for the length of the render.
@@ -101,7 +102,6 @@ emissionTable(const VolumeScene& scene)
 
 } // namespace
 
-
 namespace {
 
 /// The owned side structures a kernel context points into, for the length of the render.
@@ -112,6 +112,7 @@ struct FrameResources {
     std::unique_ptr<LeafBricks> densityBricks, fieldBricks;
     std::vector<std::unique_ptr<LazyVoxelCache>> caches;
     std::vector<std::unique_ptr<ShadowMap>> maps;
+    std::unique_ptr<MajorantGrid> majorants;
 };
 
 /// The frame: camera and lattice, in the density grid's index space (the image comes after the
@@ -150,6 +151,8 @@ frameOf(KernelContext& c, RenderResult& result, const VolumeScene& scene, const 
         c.fps = s.motion.fps;
         c.motionSamples = s.motion.samples;
     }
+    pathMatricesOf(c, *transform.baseMap());
+    c.path = s.path;
     c.sampler = s.sampler;
     c.simd = resolveSimd(s.simd);
     c.sumBrickRun = sumBrickRunFor(c.simd);
@@ -331,15 +334,17 @@ sideMemoryOf(RenderStats& stats, const FrameResources& r)
     }
     for (const auto& cache : r.caches) stats.shadowCacheBytes += cache->blockCount() * LazyVoxelCache::kBlockVoxels * sizeof(float);
     for (const auto& map : r.maps) stats.shadowMapBytes += map->memoryBytes();
+    if (r.majorants) stats.majorantBytes = r.majorants->memoryBytes();
 }
 
 /// The kernel of the effect set, run over every pixel.
 RenderStats
-runKernel(const KernelContext& c, const EffectSet& effects, const RenderSettings& s)
+runKernel(const KernelContext& c, const EffectSet& effects, const VolumeScene& scene, const RenderSettings& s)
 {
     // A deep image and a moving medium take the kernels with AOVs: they record each ray's
     // steps, and give each ray its time.
     const bool aovs = !s.aovs.empty() || s.deep || c.velocity;
+    if (s.integrator == Integrator::Path) return runPathTracing(c, effects, scatters(scene));
     if (effects.transfer) return runTransferFunction(c, aovs);
     if (effects.lights) return runSingleScattering(c, effects);
     return runEmissionAbsorption(c, effects, s.quadrature, aovs);
@@ -370,6 +375,7 @@ metadataOf(const VolumeScene& scene, const RenderSettings& s, const KernelContex
         md.emplace_back("zeta:clip", str(s.camera.clipNear) + "," + str(s.camera.clipFar) + " along the view axis");
     }
     if (s.deep) md.emplace_back("zeta:deepSamples", str(s.deepSamples));
+    for (auto& entry : integratorMetadata(s)) md.push_back(std::move(entry));
     if (c.velocity) {
         md.emplace_back("zeta:motionBlur", "shutter " + str(s.motion.open) + "," + str(s.motion.close) + " frames at " +
                                                str(s.motion.fps) + " fps, " + str(s.motion.samples) +
@@ -391,6 +397,7 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     checkRuleFits(s, effects);
     checkDeepFits(s, effects, scene);
     checkMotionFits(s);
+    checkIntegratorFits(s, effects, scene);
     // Refuse what would need more memory or time than sensible before allocating any of it.
     Image probe;  // 0 pixels: counts the AOV channels only
     addAovLayers(probe, s, effects.lights ? scene.lights.size() : 0);
@@ -406,19 +413,21 @@ renderInArena(const VolumeScene& scene, const RenderSettings& s, const RenderCon
     mediumOf(c, resources.tables, scene, s, effects);
     if (effects.lights) lightsOf(c, scene, s);
     voxelsOf(c, resources, scene, s, effects, control);
+    if (s.integrator == Integrator::Path) resources.majorants = makeMajorants(c, scene);
     if (resources.topology) resources.topology->dropMask();
     const double setupSeconds = secondsSince(tSetup);
     control.check();
     imageOf(c, result, scene, s, effects);
 
     const auto t0 = Clock::now();
-    result.stats = runKernel(c, effects, s);
+    result.stats = runKernel(c, effects, scene, s);
     result.stats.seconds = secondsSince(t0);
     control.check();  // the kernel skipped its remaining tiles: the image is incomplete
     result.stats.setupSeconds = setupSeconds;
     result.stats.threads = threads;
     sideMemoryOf(result.stats, resources);
-    result.stats.effects = effects.describe(scene);
+    result.stats.effects = s.integrator == Integrator::Path ? pathEffects(effects.describe(scene), scene, s)
+                                                            : effects.describe(scene);
     result.image.metadata = metadataOf(scene, s, c, result, effects);
     result.image.camera = c.camera.exrCamera();
     if (result.deep) {

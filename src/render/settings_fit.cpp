@@ -60,6 +60,41 @@ checkMotionFits(const RenderSettings& s)
     }
 }
 
+/// What path tracing and the march each cannot do, refused by name.
+void
+checkIntegratorFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene)
+{
+    if (s.integrator == Integrator::March) {
+        if (asksFor(s, "variance")) {
+            throw InputError("--aov variance: the march is deterministic and has no sample variance; it is a layer of "
+                             "--integrator path (the march's error estimate is --estimate-error)");
+        }
+        return;
+    }
+    const std::string what = "--integrator path";
+    if (e.transfer) {
+        throw InputError(what + ": a transfer function is the march's; path tracing takes the medium's absorption, "
+                                "scattering and emission grids");
+    }
+    if (e.chromatic) {
+        const Medium& m = scene.medium;
+        throw InputError(what + ": the extinction differs between R, G and B (" + str(m.sigmaA + m.sigmaS) +
+                         "); path tracing here tracks one extinction: give the medium a grey absorption + scattering "
+                         "(a coloured albedo and colour grid are fine)");
+    }
+    if (s.motion.enabled) throw InputError(what + " with --motion-blur: motion blur is the march's; render the path without it");
+    if (s.deep) throw InputError(what + " with --deep: deep samples are the march's; render the deep image with --integrator march");
+    if (asksFor(s, "depth")) throw InputError(what + " with --aov depth: a path has no one depth; the layer is the march's");
+    if (s.shadows != ShadowMode::Exact) {
+        throw InputError(what + " with --shadows " + std::string(nameOf(s.shadows)) +
+                         ": shadow caches and maps are the march's; paths track every shadow ray (ratio tracking)");
+    }
+    if (s.quadrature != Quadrature::Riemann) {
+        throw InputError(what + " with --quadrature " + std::string(nameOf(s.quadrature)) +
+                         ": the quadrature is the march's; paths sample their collisions with no step");
+    }
+}
+
 /// A deep sample holds one opacity: RGB extinction would need one per channel.
 void
 checkDeepFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene)

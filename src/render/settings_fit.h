@@ -18,6 +18,11 @@ void checkRuleFits(const RenderSettings& s, const EffectSet& e);
 /// @brief A deep sample holds one opacity. @throw InputError for a deep image of RGB extinction.
 void checkDeepFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene);
 
+/// @brief What path tracing cannot do (a transfer function, RGB extinction, motion blur, a deep
+/// image, the depth AOV, shadow caches and maps, rules other than riemann), and the march's
+/// lack of a variance. @throw InputError naming the pair.
+void checkIntegratorFits(const RenderSettings& s, const EffectSet& e, const VolumeScene& scene);
+
 /// @brief What a motion-blurred render cannot do (shadow caches and maps, a deep image, the
 /// depth AOV). @throw InputError naming the pair.
 void checkMotionFits(const RenderSettings& s);

@@ -54,6 +54,14 @@ validate(const RenderSettings& s)
     if (m.samples < 1 || m.samples > kMaxMotionSamples) {
         fail("--motion-samples " + str(m.samples) + ": must be 1 to " + str(kMaxMotionSamples));
     }
+    const PathTracing& p = s.path;
+    if (p.spp < 1 || p.spp > kMaxPathSamples) fail("--spp " + str(p.spp) + ": must be 1 to " + str(kMaxPathSamples));
+    if (p.maxBounces < 0 || p.maxBounces > kMaxPathBounces) {
+        fail("--max-bounces " + str(p.maxBounces) + ": must be 0 to " + str(kMaxPathBounces));
+    }
+    if (!(p.tolerance >= 0.0 && std::isfinite(p.tolerance))) {
+        fail("--tolerance " + str(p.tolerance) + ": must be > 0");
+    }
     for (const auto& a : s.aovs) {
         if (!isAovName(a)) fail("--aov " + a + ": unknown layer (known: " + joinNames(aovNames(), ", ") + ")");
     }

@@ -201,7 +201,7 @@ parseRender(const Node& n, RenderSettings& s)
 {
     n.requireObject({"resolution", "sampler", "quadrature", "zeta", "simd", "table_size", "step", "offset", "jitter", "seed",
                      "min_transmittance", "background", "shadows", "shadow_step", "dense", "threads", "deep_samples", "motion_blur", "shutter", "fps",
-                     "motion_samples"});
+                     "motion_samples", "integrator", "spp", "max_bounces", "tolerance"});
     if (const auto f = n.get("resolution")) {
         f->requireArray("2 integers [width, height]", 2);
         s.width = int(readInteger(f->item(0), 1, kMaxImageSide));
@@ -234,6 +234,15 @@ parseRender(const Node& n, RenderSettings& s)
     }
     if (const auto f = n.get("fps")) s.motion.fps = readNumber(*f, kPositive);
     if (const auto f = n.get("motion_samples")) s.motion.samples = int(readInteger(*f, 1, kMaxMotionSamples));
+    if (const auto f = n.get("integrator")) s.integrator = readChoice<Integrator>(*f);
+    if (const auto f = n.get("spp")) s.path.spp = int(readInteger(*f, 1, kMaxPathSamples));
+    if (const auto f = n.get("max_bounces")) s.path.maxBounces = int(readInteger(*f, 0, kMaxPathBounces));
+    if (const auto f = n.get("tolerance")) s.path.tolerance = readNumber(*f, kPositive);
+    if (s.integrator == Integrator::March) {
+        for (const char* key : {"spp", "max_bounces", "tolerance"}) {
+            if (n.get(key)) n.failMember(key, "is a setting of \"integrator\": \"path\" (the march takes no samples)");
+        }
+    }
     if (s.quadrature == Quadrature::Exact && s.sampler != SamplerKind::Nearest) {
         n.failMember("quadrature",
                      "\"exact\" integrates piecewise-constant voxels: it needs render.sampler \"nearest\"");

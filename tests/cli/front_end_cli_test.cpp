@@ -250,7 +250,7 @@ TEST_F(FrontEndCli, StatsSayTheSideDataAndHowManyBricksTheRaysFilled)
     expectSuccess(near);
     std::smatch m;
     ASSERT_TRUE(std::regex_search(near.out, m, std::regex("side data   [0-9.]+ MiB: span mask [0-9.]+, bricks [0-9.]+ "
-                                                          "\\(([0-9]+) of ([0-9]+) filled\\), dense 0.0, shadow caches 0.0, shadow maps 0.0\n")))
+                                                          "\\(([0-9]+) of ([0-9]+) filled\\), dense 0.0, shadow caches 0.0, shadow maps 0.0, majorants 0.0\n")))
         << near;
     EXPECT_GT(std::stoull(m[1]), 0u) << near;
     EXPECT_LT(std::stoull(m[1]), std::stoull(m[2])) << near;

@@ -257,3 +257,21 @@ def test_a_deep_image_comes_back_as_arrays_that_flatten_to_the_image():
         for s in deep["samples"][first[p]:first[p + 1]]:
             flat[p] += (1.0 - flat[p, 3]) * s[:4]
     assert np.abs(flat.reshape(18, 24, 4) - r["image"]).max() < 1e-5
+
+
+def test_path_tracing_returns_its_variance_and_is_lit_by_its_sky():
+    density = vdb.FloatGrid()
+    density.fill((0, 0, 0), (15, 15, 15), 1.0)
+    common = dict(res=(24, 18), extinction=0.1, emission=(0.0, 0.0, 0.0), background=(1.0, 1.0, 1.0))
+    march = zeta.render(density, **common)
+    path = zeta.render(density, integrator="path", spp=8, max_bounces=4, seed=2, aovs=["variance"], **common)
+    assert path["stats"]["rays"] == 8 * march["stats"]["rays"]
+    assert path["stats"]["majorant_violations"] == 0
+    assert set(path["aovs"]) == {"variance.R", "variance.G", "variance.B"}
+    # No scattering: the path's image is the march's (a sky seen through the box) in expectation.
+    sigma = np.sqrt(path["aovs"]["variance.R"]).mean()
+    assert abs(path["image"][..., 0].mean() - march["image"][..., 0].mean()) < 4 * sigma + 1e-3
+    with pytest.raises(zeta.InputError, match="integrator: mc is not one of march or path"):
+        zeta.render(density, integrator="mc")
+    with pytest.raises(zeta.InputError, match="--spp 0: must be 1 to"):
+        zeta.render(density, integrator="path", spp=0)

@@ -398,7 +398,7 @@ TEST(SceneFile, BadDocumentsNameFileAndPath)
     std::string manyLights = R"("lights": [{})";
     for (int i = 1; i < 65; ++i) manyLights += ", {}";
     manyLights += "]";
-    const std::string aovNames = "(known: transmittance, emission, scatter, depth, samples)";
+    const std::string aovNames = "(known: transmittance, emission, scatter, depth, samples, variance)";
 
     const std::vector<BadDocument> cases = {
         // The document and its sections.
