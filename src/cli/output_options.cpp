@@ -41,7 +41,7 @@ addOutputOptions(CLI::App* cmd, OutputArgs& args, const RenderSettings& d, const
     cmd->add_option("--png", args.png, "Also write an 8-bit sRGB PNG preview")->type_name("FILE.png")->group(group);
     cmd->add_option("--aov", args.aov,
                     "Layers of the EXR beside RGBA, comma-separated: transmittance, emission, scatter (per light "
-                    "too when there are several), depth (half-opacity and mean distance), samples")
+                    "too when there are several), depth (half-opacity and mean distance), samples, variance (--integrator path: the squared standard error of RGB)")
         ->type_name("NAME,...")->group(group);
     cmd->add_option("--deep", args.deep,
                     "Also write a deep EXR: per pixel, volumetric samples front to back (R G B A Z ZBack, Z along "

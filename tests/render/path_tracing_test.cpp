@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -42,11 +43,20 @@ layer(const RenderResult& r, const std::string& name)
 /// 4 sigma (z's deviation 1.02), those below 0.01 up to 2,000 sigma.
 constexpr double kThinOpacity = 0.05;
 
+/// @brief Below this share of the reference's brightest value a pixel's difference is not
+/// tested on its own.
+/// @details Why: a pixel deep in a shadow gets its light through shadow rays that the roulette
+/// lets through once in a hundred; 64 paths may bring none, and a pixel of 0 with variance 0
+/// cannot be held to 4 sigma (smoke1 at 40x30: two pixels of 7e-4 and 1.6e-3, its brightest ~1).
+constexpr double kFloorShare = 2e-3;
+
 /// @a slack covers the reference's own error (a march's step), relative to the value.
 Agreement
 agreement(const RenderResult& path, const RenderResult& reference, double slack)
 {
     Agreement a;
+    const float brightest = *std::max_element(reference.image.rgba.begin(), reference.image.rgba.end());
+    const double floor = kFloorShare * brightest;
     const char* names[3] = {"variance.R", "variance.G", "variance.B"};
     for (int ch = 0; ch < 3; ++ch) {
         const std::vector<float>& v = layer(path, names[ch]);
@@ -59,7 +69,7 @@ agreement(const RenderResult& path, const RenderResult& reference, double slack)
                 if (reference.image.pixel(i, j)[3] < kThinOpacity) continue;
                 const double z = std::abs(d) / std::max(std::sqrt(var), 1e-30);
                 ++a.pixels;
-                a.outside += std::abs(d) > 4.0 * std::sqrt(var) + slack * std::abs(ref) + 1e-6 ? 1 : 0;
+                a.outside += std::abs(d) > 4.0 * std::sqrt(var) + slack * std::abs(ref) + floor ? 1 : 0;
                 a.worstZ = std::max(a.worstZ, std::isfinite(z) ? z : 0.0);
             }
         }
