@@ -167,8 +167,10 @@ def plot_path(plt, rows, title, path):
     t = [r["median_seconds"] for r in paths]
     ax.plot(t, [r["rmse"] for r in paths], "o-", color="tab:blue",
             label="path tracing, %s bounces: RMSE against the reference" % paths[0]["max_bounces"])
-    ax.plot(t, [r["estimated_rmse"] for r in paths], "x--", color="tab:blue", alpha=0.6,
-            label="path tracing: its own estimate (variance layer)")
+    # One path a pixel has no sample variance: its estimate is 0 and left out.
+    estimated = [r for r in paths if r["estimated_rmse"] > 0.0]
+    ax.plot([r["median_seconds"] for r in estimated], [r["estimated_rmse"] for r in estimated], "x--",
+            color="tab:blue", alpha=0.6, label="path tracing: its own estimate (variance layer)")
     for r in paths:
         ax.annotate("%d spp" % r["spp"], (r["median_seconds"], r["rmse"]), textcoords="offset points",
                     xytext=(4, 4), fontsize=7)
