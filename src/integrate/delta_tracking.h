@@ -31,6 +31,32 @@ struct FreeFlight {
     double t = 0.0;
 };
 
+/// @brief The tentative collisions along o + t d for t in (0, tMax]: a Poisson process of the
+/// majorants' rate, cube by cube, each a call collide(t, rate); a call that returns true
+/// stops the walk. Returns whether one did.
+/// @details Why the gap carries across cubes: an exponential distance in units of the rate is
+/// memoryless, so what is left of it at a cube's end is the next cube's at its own rate.
+template <typename CollideF>
+ZETA_HOT_INLINE bool
+forEachTentativeCollision(const MajorantView& m, const openvdb::Vec3d& o, const openvdb::Vec3d& d, double tMax,
+                          PathRandom& rng, CollideF&& collide)
+{
+    double u = exponentialDistance(rng);
+    return walkMajorants(m, o, d, 0.0, tMax, [&](double ta, double tb, double rate) {
+        if (!(rate > 0.0)) return false;
+        for (double t = ta;;) {
+            const double tn = t + u / rate;
+            if (tn >= tb) {
+                u -= (tb - t) * rate;
+                return false;
+            }
+            t = tn;
+            if (collide(t, rate)) return true;
+            u = exponentialDistance(rng);
+        }
+    });
+}
+
 /// @brief Delta tracking along o + t d for t in (0, tMax]: at each tentative collision t,
 /// @a tentative(t, rate) returns the extinction there (and may score what the collision
 /// estimator scores: f(t) / rate sums to the integral of T f over the flight in expectation);
@@ -42,24 +68,11 @@ deltaTrack(const MajorantView& m, const openvdb::Vec3d& o, const openvdb::Vec3d&
            TentativeF&& tentative)
 {
     FreeFlight flight{false, tMax};
-    double u = exponentialDistance(rng);
-    walkMajorants(m, o, d, 0.0, tMax, [&](double ta, double tb, double rate) {
-        if (!(rate > 0.0)) return false;
-        double t = ta;
-        for (;;) {
-            const double tn = t + u / rate;
-            if (tn >= tb) {
-                u -= (tb - t) * rate;
-                return false;
-            }
-            t = tn;
-            const double sigmaT = tentative(t, rate);
-            if (rng.uniform() * rate < sigmaT) {
-                flight = {true, t};
-                return true;
-            }
-            u = exponentialDistance(rng);
-        }
+    forEachTentativeCollision(m, o, d, tMax, rng, [&](double t, double rate) {
+        const double sigmaT = tentative(t, rate);
+        if (!(rng.uniform() * rate < sigmaT)) return false;
+        flight = {true, t};
+        return true;
     });
     return flight;
 }
@@ -77,27 +90,15 @@ ratioTrack(const MajorantView& m, const openvdb::Vec3d& o, const openvdb::Vec3d&
 {
     constexpr double kRouletteTransmittance = 0.1;
     double T = 1.0;
-    double u = exponentialDistance(rng);
-    walkMajorants(m, o, d, 0.0, tMax, [&](double ta, double tb, double rate) {
-        if (!(rate > 0.0)) return false;
-        double t = ta;
-        for (;;) {
-            const double tn = t + u / rate;
-            if (tn >= tb) {
-                u -= (tb - t) * rate;
-                return false;
-            }
-            t = tn;
-            T *= 1.0 - sigmaAt(t, rate) / rate;
-            if (T < kRouletteTransmittance) {
-                if (rng.uniform() * kRouletteTransmittance >= T) {
-                    T = 0.0;
-                    return true;
-                }
-                T = kRouletteTransmittance;
-            }
-            u = exponentialDistance(rng);
+    forEachTentativeCollision(m, o, d, tMax, rng, [&](double t, double rate) {
+        T *= 1.0 - sigmaAt(t, rate) / rate;
+        if (T >= kRouletteTransmittance) return false;
+        if (rng.uniform() * kRouletteTransmittance >= T) {
+            T = 0.0;
+            return true;
         }
+        T = kRouletteTransmittance;
+        return false;
     });
     return T;
 }
