@@ -73,6 +73,19 @@ extinctionOf(const KernelContext& c)
     return extinction;
 }
 
+/// @brief K::runPath for the context's sampler (nearest or trilinear) and voxel path (the
+/// tree's bricks, or the dense copy): the four instances a kernel family compiles.
+template <typename K>
+RenderStats
+runOnSamplerAndPath(const KernelContext& c)
+{
+    const bool dense = c.denseDensity != nullptr;
+    if (c.sampler == SamplerKind::Nearest) {
+        return dense ? K::template runPath<NearestSampler, true>(c) : K::template runPath<NearestSampler, false>(c);
+    }
+    return dense ? K::template runPath<TrilinearSampler, true>(c) : K::template runPath<TrilinearSampler, false>(c);
+}
+
 /// Writes pixel @a pixel's AOVs from what its ray accumulated.
 template <typename AovT>
 void
@@ -198,13 +211,7 @@ template <typename RuleT, typename ExtinctionT, EmissionKind Emission, LightKind
 RenderStats
 Kernel<RuleT, ExtinctionT, Emission, Lights, Constant, Aovs, Tint>::run(const KernelContext& c)
 {
-    const bool dense = c.denseDensity != nullptr;
-    RenderStats stats;
-    if (c.sampler == SamplerKind::Nearest) {
-        stats = dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
-    } else {
-        stats = dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
-    }
+    RenderStats stats = detail::runOnSamplerAndPath<Kernel>(c);
     stats.kernel = "product/sum, scalar";
     return stats;
 }

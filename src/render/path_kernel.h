@@ -78,13 +78,7 @@ template <bool Scatter, bool Lights, EmissionKind Emission>
 RenderStats
 PathKernel<Scatter, Lights, Emission>::run(const KernelContext& c)
 {
-    const bool dense = c.denseDensity != nullptr;
-    RenderStats stats;
-    if (c.sampler == SamplerKind::Nearest) {
-        stats = dense ? runPath<NearestSampler, true>(c) : runPath<NearestSampler, false>(c);
-    } else {
-        stats = dense ? runPath<TrilinearSampler, true>(c) : runPath<TrilinearSampler, false>(c);
-    }
+    RenderStats stats = detail::runOnSamplerAndPath<PathKernel>(c);
     stats.kernel = "path tracing: delta tracking" + std::string(Lights ? ", next-event estimation by ratio tracking" : "") +
                    ", scalar";
     return stats;

@@ -135,7 +135,7 @@ private:
     /// Boost 1 is the real collision's rate, analog; the camera's flight takes
     /// kPrimaryNextEventBoost. Why: a thin wisp in a cube with a dense voxel gets few real
     /// collisions, its light from one path in hundreds, and then its variance estimate is as
-    /// unreliable as its pixel (smoke_lit.json, one bounce: 6% of pixels beyond 4 sigma of their
+    /// unreliable as its pixel (smoke_lit.json, one bounce, 128 paths: 8% of pixels beyond 4 sigma of their
     /// own variance at boost 1, 0.04% of those of opacity >= 0.05 at boost 4). Later flights
     /// stay analog: there the extra shadow rays cost more than they save (the full-bounce image's
     /// RMSE^2 x time 3.4e-3 at boost 1 everywhere, 3.8e-3 at 4 on the camera's flight, 5.4e-3 at
