@@ -21,10 +21,20 @@ using openvdb::Vec3d;
 
 /// A path-traced image against a reference image of the same size, pixel by pixel.
 struct Agreement {
-    int pixels = 0, outside = 0;  ///< pixels compared; of which beyond 4 sigma + the slack
-    double sumDiff = 0.0, sumVariance = 0.0, worstZ = 0.0;
-    /// The image's mean difference in units of its standard error.
-    double meanZ() const { return sumVariance > 0.0 ? sumDiff / std::sqrt(sumVariance) : 0.0; }
+    int pixels = 0, outside = 0;  ///< pixel channels compared; of which beyond 4 sigma + the slack
+    /// Per channel: why not summed over R, G and B: a pixel's channels come from the same paths
+    /// and are correlated, so their variances do not add.
+    double sumDiff[3] = {}, sumVariance[3] = {};
+    double worstZ = 0.0;
+    /// The largest of the channels' mean differences in units of their standard error.
+    double meanZ() const
+    {
+        double worst = 0.0;
+        for (int ch = 0; ch < 3; ++ch) {
+            if (sumVariance[ch] > 0.0) worst = std::max(worst, std::abs(sumDiff[ch]) / std::sqrt(sumVariance[ch]));
+        }
+        return worst;
+    }
 };
 
 const std::vector<float>&
@@ -64,8 +74,8 @@ agreement(const RenderResult& path, const RenderResult& reference, double slack)
             for (int i = 0; i < path.image.width; ++i) {
                 const double d = double(path.image.pixel(i, j)[ch]) - reference.image.pixel(i, j)[ch];
                 const double var = v[path.image.indexOf(i, j)], ref = reference.image.pixel(i, j)[ch];
-                a.sumDiff += d;
-                a.sumVariance += var;
+                a.sumDiff[ch] += d;
+                a.sumVariance[ch] += var;
                 if (reference.image.pixel(i, j)[3] < kThinOpacity) continue;
                 const double z = std::abs(d) / std::max(std::sqrt(var), 1e-30);
                 ++a.pixels;
@@ -86,7 +96,8 @@ void
 expectAgreement(const Agreement& a, const std::string& what)
 {
     EXPECT_LE(a.outside, int(kOutsideShare * a.pixels) + 1) << what << ": worst |z| " << a.worstZ;
-    EXPECT_LT(std::abs(a.meanZ()), 4.0) << what << ": mean difference " << a.sumDiff / a.pixels;
+    EXPECT_LT(a.meanZ(), 4.0) << what << ": mean differences " << a.sumDiff[0] << " " << a.sumDiff[1] << " "
+                              << a.sumDiff[2];
 }
 
 /// An orthographic view down -z of a box [0, 15]^3 (index = world), 12 x 12 pixels.
@@ -166,7 +177,9 @@ TEST(PathTracing, APurelyAbsorbingMediumGivesTheMarchsImage)
     RenderSettings s = lookingDown(16);
     s.camera = CameraSettings{};
     s.background = Vec3d(0.2, 0.3, 0.4);
-    s.path.spp = 64;
+    // Why 256: the islands' soft edges are thin pixels whose variance 64 paths underestimate;
+    // over 16 island layouts the channels' mean z reached 3.8 at 64 paths and 3.3 at 256.
+    s.path.spp = 256;
     // Nearest voxels: the march's exact rule integrates them with no step error.
     s.sampler = SamplerKind::Nearest;
     const RenderResult path = render(scene, s);

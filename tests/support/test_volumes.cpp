@@ -70,7 +70,10 @@ sparseIslands(unsigned seed, int count, int extent)
     std::mt19937 rng(seed);
     auto acc = grid->getAccessor();
     for (int n = 0; n < count; ++n) {
-        const openvdb::Vec3d c(rng() % extent, rng() % extent, rng() % extent);
+        // One draw a statement: the order of a call's arguments is the compiler's (GCC's
+        // right to left drew z first, clang's x), and the islands must not depend on it.
+        const double z = rng() % extent, y = rng() % extent, x = rng() % extent;
+        const openvdb::Vec3d c(x, y, z);
         const double R = 2.0 + rng() % 7;
         const float amplitude = 0.2f + float(rng() % 100) / 50.0f;
         const int r = int(std::ceil(R));
